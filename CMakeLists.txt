@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.20)
+project(granseg VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Portable x86-64: no -march=native, so a binary built here runs on any x86-64.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(Boost REQUIRED COMPONENTS unit_test_framework)
+
+# Revision and compiler recorded in every summary.json.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE GRANSEG_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE GRANSEG_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GRANSEG_GIT_REVISION)
+  set(GRANSEG_GIT_REVISION "unknown")
+elseif(GRANSEG_GIT_DIRTY)
+  set(GRANSEG_GIT_REVISION "${GRANSEG_GIT_REVISION}-dirty")
+endif()
+configure_file(engine/core/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/granseg/build_info.hpp @ONLY)
+
+add_subdirectory(engine)
+add_subdirectory(app)
+add_subdirectory(validation)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

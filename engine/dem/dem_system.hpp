@@ -1,0 +1,239 @@
+// The soft-sphere DEM step: velocity Verlet for positions and momenta (and
+// angular momenta when friction makes torques), the paper's contact law, a
+// Verlet pair list. Writes no files; observers read its state between steps.
+//
+// Template parameters choose what a scene pays for:
+//   D         2 (disks) or 3 (spheres)
+//   Normal    ConstantCollisionTime or ConstantStiffness (contact/contact_law.hpp)
+//   Friction  false: no tangential force, no contact history, no rotation.
+//
+// Integration (velocity Verlet with a velocity prediction for the dashpot):
+//   v(n+1/2) = v(n) + dt/2 a(n);  x(n+1) = x(n) + dt v(n+1/2)
+//   forces at n+1 use the predicted velocity v(n+1/2) + dt/2 a(n), so the
+//   dashpot sees the velocity of time n+1 to O(dt^2), not the half-step one;
+//   v(n+1) = v(n+1/2) + dt/2 a(n+1).
+// Contact entry and exit: the dashpot makes the force jump at delta = 0, and
+// plain Verlet then errs on the restitution by O(dt/t_c) depending on where in
+// a step the contact began or ended (up to 5e-3 at 50 steps per contact). On
+// the step where a pair's overlap changes sign the normal impulse over that
+// step is corrected to the trapezoid over the part of the step in contact (the
+// crossing time found by linear interpolation of the overlap). This makes the
+// restitution error O(dt^2): below 1e-3 for 0.1 <= e <= 1 at 50 steps per
+// contact (tests/test_binary_collision.cpp). Only the normal impulse is
+// corrected; momentum is conserved exactly since it is applied to both beads.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "contact/contact_law.hpp"
+#include "core/box.hpp"
+#include "core/particles.hpp"
+#include "neighbours/pair_list.hpp"
+
+namespace granseg {
+
+struct NormalState {
+  double overlap = 0.0;  // > 0 while in contact (last step's overlap)
+  double fn = 0.0;       // last step's normal force magnitude
+};
+
+template <int D>
+struct FrictionState : NormalState {
+  typename Dim<D>::Vec zeta = Dim<D>::Vec::Zero();  // tangential displacement
+};
+
+template <int D, class Normal, bool Friction>
+class DemSystem {
+ public:
+  using Vec = typename Dim<D>::Vec;
+  using AngVec = typename Dim<D>::AngVec;
+  using State = std::conditional_t<Friction, FrictionState<D>, NormalState>;
+  static constexpr int dimension = D;
+  static constexpr bool has_friction = Friction;
+
+  Particles<D> p;
+  Box<D> box;
+  Normal normal{};
+  double stiffness_ratio = 2.0 / 7.0;  // k_s / k_n
+  double friction = 0.0;               // mu
+  double dt = 2e-6;
+  Vec gravity = Vec::Zero();
+  // The incline's sticky plane: a flowing bead touching z = 0 freezes.
+  bool sticky_plane = false;
+
+  PairList<D, State> pairs;
+  std::uint64_t steps = 0;
+  double time = 0.0;
+
+  void set_skin(double skin) { pairs.skin = skin; }
+
+  // Call after beads are added, removed or reordered: wraps, rebuilds the
+  // list from scratch (history lost) and evaluates forces.
+  // Contacts present at a reset are taken as established: no entry correction.
+  void reset() {
+    pairs.small.clear();
+    pairs.large.clear();
+    rebuild();
+    vp_ = p.v;
+    compute_forces(false);
+  }
+
+  void step() {
+    const double h = 0.5 * dt;
+    bool need_rebuild = false;
+    const double max_disp2 = 0.25 * pairs.skin * pairs.skin;
+    constexpr int vz = Dim<D>::vertical;
+    for (std::size_t i = 0, n = p.size(); i < n; ++i) {
+      const double im = p.inv_mass[i];
+      if (im == 0.0) {  // wall beads are static here
+        vp_[i] = p.v[i];
+        continue;
+      }
+      const Vec a = p.f[i] * im + gravity;
+      p.v[i] += h * a;
+      p.x[i] += dt * p.v[i];
+      vp_[i] = p.v[i] + h * a;
+      if constexpr (Friction) {
+        const AngVec alpha = p.torque[i] * p.inv_inertia[i];
+        p.w[i] += h * alpha;
+      }
+      if (sticky_plane && p.type[i] == BeadType::flowing && p.x[i][vz] <= p.radius[i]) {
+        p.freeze(i);
+        vp_[i].setZero();
+        need_rebuild = true;  // wall-wall pairs must leave the list
+      }
+      if ((p.x[i] - x_built_[i]).squaredNorm() > max_disp2) need_rebuild = true;
+    }
+    if (need_rebuild) rebuild();
+    compute_forces();
+    for (std::size_t i = 0, n = p.size(); i < n; ++i) {
+      const double im = p.inv_mass[i];
+      if (im == 0.0) continue;
+      p.v[i] += h * (p.f[i] * im + gravity);
+      if constexpr (Friction) p.w[i] += h * (p.torque[i] * p.inv_inertia[i]);
+    }
+    ++steps;
+    time += dt;
+  }
+
+  double kinetic_energy() const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.inv_mass[i] == 0.0) continue;
+      e += 0.5 * p.mass[i] * p.v[i].squaredNorm();
+      if constexpr (Friction) e += 0.5 / p.inv_inertia[i] * Dim<D>::ang_norm2(p.w[i]);
+    }
+    return e;
+  }
+
+  // Unwrapped position (x plus the periodic images crossed).
+  Vec unwrapped(std::size_t i) const {
+    Vec u = p.x[i];
+    for (int k = 0; k < D; ++k)
+      if (box.periodic[k]) u[k] += p.image[i][k] * box.length(k);
+    return u;
+  }
+
+  std::size_t rebuilds() const { return pairs.builds; }
+
+ private:
+  std::vector<Vec> vp_;      // predicted velocities, used by the dashpot only
+  std::vector<Vec> x_built_;
+  std::vector<std::pair<std::uint32_t, Vec>> impulses_;  // entry/exit corrections of this step
+
+  void wrap() {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (int k = 0; k < D; ++k) {
+        if (!box.periodic[k]) continue;
+        const double L = box.length(k);
+        while (p.x[i][k] >= box.hi[k]) p.x[i][k] -= L, ++p.image[i][k];
+        while (p.x[i][k] < box.lo[k]) p.x[i][k] += L, --p.image[i][k];
+      }
+  }
+
+  void rebuild() {
+    wrap();
+    pairs.build(p, box);
+    x_built_ = p.x;
+  }
+
+  template <class Block>
+  void block_forces(Block& block, bool correct_crossings) {
+    const auto& shift = pairs.images.shift;
+    const double h = 0.5 * dt;
+    const double mu = friction;
+    const double ratio = stiffness_ratio;
+    for (std::size_t m = 0, count = block.pairs.size(); m < count; ++m) {
+      const auto pr = block.pairs[m];
+      State& st = block.state[m];
+      const std::uint32_t i = pr.i, j = pr.j;
+      const Vec dx = p.x[i] - (p.x[j] + shift[pr.image]);
+      const double r2 = dx.squaredNorm();
+      const double rsum = p.radius[i] + p.radius[j];
+      const double imi = p.inv_mass[i], imj = p.inv_mass[j];
+      if (r2 >= rsum * rsum) {
+        if (st.overlap > 0.0 && correct_crossings) {  // contact ended during this step
+          const double r = std::sqrt(r2);
+          const Vec n = dx / r;
+          const double s = st.overlap / (st.overlap - (rsum - r));  // fraction of step still in contact
+          const SpringDashpot sd = normal(1.0 / (imi + imj));
+          const double fc = -sd.c * (vp_[i] - vp_[j]).dot(n);   // force at the crossing (spring is zero)
+          const double J = s * h * (st.fn + fc) - h * st.fn;      // impulse correction
+          impulses_.push_back({i, (J * imi) * n});
+          impulses_.push_back({j, (-J * imj) * n});
+        }
+        st = State{};
+        continue;
+      }
+      const double r = std::sqrt(r2);
+      const Vec n = dx / r;
+      const double delta = rsum - r;
+      const SpringDashpot sd = normal(1.0 / (imi + imj));
+      const Vec vrel = vp_[i] - vp_[j];
+      const double vn = vrel.dot(n);
+      const double fn = normal_force(sd, delta, vn);
+      if (st.overlap <= 0.0 && correct_crossings) {  // contact began during this step
+        const double in_contact = vn < 0.0 ? std::min(1.0, delta / (-vn * dt)) : 1.0;
+        const double J = h * (in_contact * (fn - sd.c * vn) - fn);
+        impulses_.push_back({i, (J * imi) * n});
+        impulses_.push_back({j, (-J * imj) * n});
+      }
+      st.overlap = delta;
+      st.fn = fn;
+      Vec force = fn * n;
+      if constexpr (Friction) {
+        // zeta integrates the half-step (midpoint) sliding velocity, like a
+        // position in Verlet: second order. The predicted velocity would make
+        // it backward Euler, first order (4.5% error on beta at 50 steps).
+        const Vec vh = p.v[i] - p.v[j];
+        const AngVec wsum = p.radius[i] * p.w[i] + p.radius[j] * p.w[j];
+        const Vec vt = vh - vh.dot(n) * n - Dim<D>::cross(wsum, n);
+        const Vec ft = tangential_force<D>(st.zeta, vt, n, ratio * sd.k, mu * std::abs(fn), dt);
+        force += ft;
+        const AngVec tq = -Dim<D>::cross(n, ft);
+        p.torque[i] += p.radius[i] * tq;
+        p.torque[j] += p.radius[j] * tq;
+      }
+      p.f[i] += force;
+      p.f[j] -= force;
+    }
+  }
+
+  void compute_forces(bool correct_crossings = true) {
+    for (auto& f : p.f) f.setZero();
+    if constexpr (Friction)
+      for (auto& t : p.torque) t = Dim<D>::ang_zero();
+    block_forces(pairs.small, correct_crossings);
+    block_forces(pairs.large, correct_crossings);
+    // Crossing corrections are applied after the loop so that every pair saw
+    // the same half-step velocities.
+    for (const auto& [i, dv] : impulses_) p.v[i] += dv;
+    impulses_.clear();
+  }
+};
+
+}  // namespace granseg

@@ -1,0 +1,5 @@
+file(GLOB GRANSEG_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(GRANSEG_VALIDATION_SOURCES)
+  add_executable(granseg-validate ${GRANSEG_VALIDATION_SOURCES})
+  target_link_libraries(granseg-validate PRIVATE granseg_engine)
+endif()
