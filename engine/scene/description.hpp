@@ -59,7 +59,7 @@ struct InclineParams {
   // count is estimated with the packing fraction below. beads > 0 wins.
   std::int64_t beads = 0;
   double thickness = 0.112;          // target h_max [m]
-  double packing_estimate = -1.0;    // <0: 0.58 in 3D, 0.80 in 2D
+  double packing_estimate = -1.0;    // <0: 0.55 in 3D, 0.78 in 2D (includes the base layer)
   double fill_height_factor = 2.5;   // random placement box height / target thickness
   double settle_max_time = 3.0;      // [s] give up settling after this
   double settle_kinetic_energy = 1e-7;  // [J per bead] settled below this
@@ -92,6 +92,7 @@ struct RunParams {
 struct InitialParams {
   std::string lammps_data;           // start from this LAMMPS data file if set
   std::vector<int> frozen_types;     // atom types that are wall beads
+  std::vector<int> tracer_types;     // atom types that are tracers
 };
 
 struct SceneDescription {

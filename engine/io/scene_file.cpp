@@ -1,0 +1,300 @@
+#include "io/scene_file.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <utility>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <toml++/toml.h>
+
+#include "io/input_error.hpp"
+#include "io/scene_schema.hpp"
+
+namespace granseg {
+namespace {
+
+constexpr std::string_view override_source = "--set";
+
+// What a key accepts, for "expected ..., got ..." messages.
+std::string expected_text(const SchemaKey& key) {
+  switch (key.type) {
+    case KeyType::real: return "a number in " + key.allowed_text();
+    case KeyType::integer: return "an integer in " + key.allowed_text();
+    case KeyType::boolean: return "true or false";
+    case KeyType::string: return "a string";
+    case KeyType::path: return "a path (string)";
+    case KeyType::enumeration: return "one of: " + key.allowed_text();
+    case KeyType::integer_array: return "an array of integers, " + key.allowed_text();
+  }
+  return {};
+}
+
+std::string toml_type_text(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return fmt::format("the string \"{}\"", *node.value<std::string>());
+    case toml::node_type::integer: return fmt::format("the integer {}", *node.value<std::int64_t>());
+    case toml::node_type::floating_point: return fmt::format("the number {}", *node.value<double>());
+    case toml::node_type::boolean: return *node.value<bool>() ? "true" : "false";
+    case toml::node_type::date:
+    case toml::node_type::time:
+    case toml::node_type::date_time: return "a date/time";
+    case toml::node_type::none: break;
+  }
+  return "nothing";
+}
+
+std::string at_line(const toml::node& node) { return fmt::format(" (line {})", node.source().begin.line); }
+
+// A TOML float with an integral value (1e6) is accepted where an integer is expected.
+std::optional<std::int64_t> integral(double v) {
+  if (v != std::trunc(v) || std::abs(v) >= 9.2e18) return std::nullopt;
+  return static_cast<std::int64_t>(v);
+}
+
+// The node's value in the key's type, or why it is the wrong type.
+std::optional<KeyValue> from_toml(const SchemaKey& key, const toml::node& node) {
+  switch (key.type) {
+    case KeyType::real:
+      if (node.is_floating_point() || node.is_integer()) return *node.value<double>();
+      return std::nullopt;
+    case KeyType::integer:
+      if (node.is_integer()) return *node.value<std::int64_t>();
+      if (node.is_floating_point())
+        if (auto v = integral(*node.value<double>())) return *v;
+      return std::nullopt;
+    case KeyType::boolean:
+      if (node.is_boolean()) return *node.value<bool>();
+      return std::nullopt;
+    case KeyType::string:
+    case KeyType::path:
+    case KeyType::enumeration:
+      if (node.is_string()) return *node.value<std::string>();
+      return std::nullopt;
+    case KeyType::integer_array: {
+      const auto* array = node.as_array();
+      if (!array) return std::nullopt;
+      std::vector<std::int64_t> values;
+      for (const auto& element : *array) {
+        if (!element.is_integer()) return std::nullopt;
+        values.push_back(*element.value<std::int64_t>());
+      }
+      return values;
+    }
+  }
+  return std::nullopt;
+}
+
+std::string_view trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return {};
+  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
+}
+
+std::string_view unquote(std::string_view s) {
+  if (s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front())
+    return s.substr(1, s.size() - 2);
+  return s;
+}
+
+template <class T>
+std::optional<T> parse_number(std::string_view s) {
+  T v{};
+  const auto [end, error] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (error != std::errc{} || end != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+// An override's value text in the key's type, or nullopt when it does not parse.
+std::optional<KeyValue> from_text(const SchemaKey& key, std::string_view text) {
+  text = trim(text);
+  switch (key.type) {
+    case KeyType::real:
+      if (auto v = parse_number<double>(text)) return *v;
+      return std::nullopt;
+    case KeyType::integer:
+      if (auto v = parse_number<std::int64_t>(text)) return *v;
+      if (auto v = parse_number<double>(text))
+        if (auto i = integral(*v)) return *i;
+      return std::nullopt;
+    case KeyType::boolean:
+      if (text == "true") return true;
+      if (text == "false") return false;
+      return std::nullopt;
+    case KeyType::string:
+    case KeyType::path:
+    case KeyType::enumeration: return std::string(unquote(text));
+    case KeyType::integer_array: {  // "[1, 2]" or "1,2"; "" or "[]" is empty
+      if (text.size() >= 2 && text.front() == '[' && text.back() == ']') text = trim(text.substr(1, text.size() - 2));
+      std::vector<std::int64_t> values;
+      while (!text.empty()) {
+        const auto comma = text.find(',');
+        const auto v = parse_number<std::int64_t>(trim(text.substr(0, comma)));
+        if (!v) return std::nullopt;
+        values.push_back(*v);
+        text = comma == std::string_view::npos ? std::string_view{} : trim(text.substr(comma + 1));
+        if (comma != std::string_view::npos && text.empty()) return std::nullopt;  // trailing comma
+      }
+      return values;
+    }
+  }
+  return std::nullopt;
+}
+
+[[noreturn]] void unknown_key(const std::string& file, const std::string& key, const std::string& where) {
+  const std::string closest = closest_schema_key(key);
+  throw InputError(file, key, fmt::format("unknown key{}; {}`granseg keys` lists every key", where,
+                                          closest.empty() ? "" : fmt::format("did you mean '{}'? ", closest)));
+}
+
+// Which source last set each key, so a cross-key error blames the file or --set.
+class Origins {
+ public:
+  explicit Origins(std::string fallback) : fallback_(std::move(fallback)) {}
+  void set(std::string_view key, std::string source) { sources_[std::string(key)] = std::move(source); }
+  const std::string& of(std::string_view key) const {
+    const auto it = sources_.find(std::string(key));
+    return it == sources_.end() ? fallback_ : it->second;
+  }
+
+ private:
+  std::string fallback_;
+  std::map<std::string, std::string> sources_;
+};
+
+void assign(SceneDescription& scene, const SchemaKey& key, const KeyValue& value, const std::string& source,
+            const std::string& where, Origins& origins) {
+  if (auto problem = schema_violation(key, value)) throw InputError(source, std::string(key.key), *problem + where);
+  key.set(scene, value);
+  origins.set(key.key, source);
+}
+
+void apply_toml(SceneDescription& scene, const toml::table& root, const std::string& source, Origins& origins) {
+  const auto scene_folder = std::filesystem::path(source).parent_path();
+  for (const auto& [table_name, table_node] : root) {
+    const std::string table(table_name.str());
+    const auto* entries = table_node.as_table();
+    if (!is_schema_table(table)) {
+      if (!entries) unknown_key(source, table, at_line(table_node));
+      const std::string closest = closest_schema_table(table);
+      throw InputError(source, "", fmt::format("unknown table [{}]{}; {}known tables: {}", table, at_line(table_node),
+                                               closest.empty() ? "" : fmt::format("did you mean [{}]? ", closest),
+                                               fmt::join(schema_tables(), ", ")));
+    }
+    if (!entries)
+      throw InputError(source, table, fmt::format("expected a table [{}], got {}{}", table,
+                                                  toml_type_text(table_node), at_line(table_node)));
+    for (const auto& [name, node] : *entries) {
+      const std::string dotted = table + "." + std::string(name.str());
+      const SchemaKey* key = find_schema_key(dotted);
+      if (!key) unknown_key(source, dotted, at_line(node));
+      auto value = from_toml(*key, node);
+      if (!value)
+        throw InputError(source, dotted, fmt::format("expected {}, got {}{}", expected_text(*key),
+                                                     toml_type_text(node), at_line(node)));
+      if (key->type == KeyType::path) {
+        auto& path = std::get<std::string>(*value);
+        if (!path.empty() && std::filesystem::path(path).is_relative())
+          path = (scene_folder / path).lexically_normal().string();
+      }
+      assign(scene, *key, *value, source, at_line(node), origins);
+    }
+  }
+}
+
+void apply_override(SceneDescription& scene, const std::string& assignment, Origins& origins) {
+  const std::string source(override_source);
+  const auto equals = assignment.find('=');
+  const std::string dotted(trim(std::string_view(assignment).substr(0, equals)));
+  if (equals == std::string::npos || dotted.empty())
+    throw InputError(source, "", fmt::format("malformed override '{}'; expected dotted.key=value", assignment));
+  const SchemaKey* key = find_schema_key(dotted);
+  if (!key) unknown_key(source, dotted, "");
+  const std::string text = assignment.substr(equals + 1);
+  const auto value = from_text(*key, text);
+  if (!value) throw InputError(source, dotted, fmt::format("expected {}, got '{}'", expected_text(*key), text));
+  assign(scene, *key, *value, source, "", origins);
+}
+
+// Rules that involve more than one key; each names the key it blames.
+void check_across_keys(const SceneDescription& s, const Origins& origins) {
+  const bool has_tracers = s.tracers.count > 0 || s.tracers.volume_fraction > 0;
+  if (s.type == SceneType::incline && has_tracers) {
+    // A tracer wider than half a periodic extent would overlap its own image.
+    const bool width_shorter = s.dimension == 3 && s.incline.width < s.incline.length;
+    const std::string_view extent_key = width_shorter ? "incline.width" : "incline.length";
+    const double extent = width_shorter ? s.incline.width : s.incline.length;  // in d
+    if (s.tracers.size_ratio >= 0.5 * extent)
+      throw InputError(origins.of("scene.size_ratio"), "scene.size_ratio",
+                       fmt::format("tracer diameter {} * beads.diameter = {:.6g} m must be less than half the "
+                                   "periodic extent {} = {} d = {:.6g} m, or it overlaps its own periodic image; "
+                                   "scene.size_ratio must be below {} here",
+                                   s.tracers.size_ratio, s.tracers.size_ratio * s.beads.diameter, extent_key, extent,
+                                   extent * s.beads.diameter, 0.5 * extent));
+  }
+  if (s.run.sample_interval < s.time_step())
+    throw InputError(origins.of("run.sample_interval"), "run.sample_interval",
+                     fmt::format("{} s is shorter than the time step {} s (contact.collision_time / "
+                                 "integration.steps_per_collision); allowed [{}, inf)",
+                                 s.run.sample_interval, s.time_step(), s.time_step()));
+  for (const auto& [key, types] : {std::pair{"initial.frozen_types", &s.initial.frozen_types},
+                                    std::pair{"initial.tracer_types", &s.initial.tracer_types}})
+    if (!types->empty() && s.initial.lammps_data.empty())
+      throw InputError(origins.of(key), key,
+                       "atom types refer to a LAMMPS data file, but initial.lammps_data is empty");
+}
+
+nlohmann::json to_json(const KeyValue& value) {
+  return std::visit([](const auto& v) { return nlohmann::json(v); }, value);
+}
+
+}  // namespace
+
+SceneDescription load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", fmt::format("cannot open the scene file: {}", std::strerror(errno)));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene(text.str(), path, overrides);
+}
+
+SceneDescription parse_scene(std::string_view toml_text, const std::string& source_name,
+                             const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(source_name, "", fmt::format("TOML syntax error at line {}, column {}: {}",
+                                                  e.source().begin.line, e.source().begin.column, e.description()));
+  }
+  SceneDescription scene;
+  scene.source = source_name;
+  Origins origins(source_name);
+  apply_toml(scene, root, source_name, origins);
+  for (const auto& assignment : overrides) apply_override(scene, assignment, origins);
+  check_across_keys(scene, origins);
+  return scene;
+}
+
+void check_scene(const SceneDescription& scene) {
+  for (const auto& key : scene_schema())
+    if (auto problem = schema_violation(key, key.get(scene))) throw InputError(scene.source, std::string(key.key), *problem);
+  check_across_keys(scene, Origins(scene.source));
+}
+
+nlohmann::json resolved_scene_json(const SceneDescription& scene) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& key : scene_schema())
+    out[std::string(key.table())][std::string(key.name())] = to_json(key.resolve ? key.resolve(scene) : key.get(scene));
+  return out;
+}
+
+}  // namespace granseg
