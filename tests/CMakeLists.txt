@@ -14,3 +14,8 @@ foreach(src ${GRANSEG_TESTS})
     set_tests_properties(${name} PROPERTIES LABELS fast)
   endif()
 endforeach()
+
+# The command-line test runs the built program.
+add_dependencies(test_cli granseg)
+target_compile_definitions(test_cli PRIVATE GRANSEG_BINARY="$<TARGET_FILE:granseg>"
+                                            GRANSEG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -28,8 +28,8 @@ inline ConstantCollisionTime make_normal_model<ConstantCollisionTime>(const Scen
 }
 
 // The LAMMPS-style constant stiffness. Underived values reproduce the paper's
-// contact for two beads of the mean small diameter (k_n = 7.32e4 N/m for
-// d = 6 mm in 3D).
+// contact for two beads of the mean small diameter (k_n = 7.3145e4 N/m for
+// d = 6 mm in 3D; the paper prints 7.32e4).
 template <int D>
 ConstantStiffness make_constant_stiffness(const SceneDescription& s) {
   const auto ct = ConstantCollisionTime::from(s.contact.restitution, s.contact.collision_time);

@@ -1,0 +1,226 @@
+// granseg command line: run a scene, prepare an initial state, benchmark.
+//   granseg run SCENE.toml --out DIR [--set key=value ...] [--overwrite]
+//   granseg prepare SCENE.toml --data FILE.data [--set key=value ...]
+//   granseg bench incline3d-thin [--out DIR] [--steps N]
+//   granseg keys
+// Exit status: 0 success, 2 bad input (the message names file, key, range),
+// 1 any other failure. A failed run leaves no results directory behind.
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "granseg/build_info.hpp"
+#include "io/input_error.hpp"
+#include "io/lammps_data.hpp"
+#include "io/results_files.hpp"
+#include "io/scene_file.hpp"
+#include "io/scene_schema.hpp"
+#include "io/vtp_writer.hpp"
+#include "scene/binary_collision.hpp"
+#include "scene/incline.hpp"
+
+namespace fs = std::filesystem;
+using namespace granseg;
+
+namespace {
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long t = std::lround(s);
+  return fmt::format("{}:{:02d}:{:02d}", t / 3600, int(t / 60 % 60), int(t % 60));
+}
+
+// "[flow] t = 1.234 / 10 s | 812 steps/s | ETA 0:03:12" on stderr; redrawn in
+// place on a terminal, one line per report otherwise (logs, CI).
+void print_progress(const Progress& p) {
+  static const bool tty = isatty(fileno(stderr));
+  std::fprintf(stderr, "%s[%s] t = %.4g / %.4g s | %.0f steps/s | ETA %s%s%s%s", tty ? "\r" : "", p.phase.c_str(),
+               p.sim_time, p.phase_time, p.steps_per_second, format_duration(p.eta_seconds).c_str(),
+               p.detail.empty() ? "" : " | ", p.detail.c_str(), tty ? "   " : "\n");
+  std::fflush(stderr);
+}
+
+nlohmann::json provenance(const SceneDescription& scene) {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return {{"git_revision", build_info::git_revision}, {"compiler", build_info::compiler},
+          {"compiler_flags", build_info::flags},      {"build_type", build_info::build_type},
+          {"seed", scene.run.seed},                   {"finished_at", stamp},
+          {"scene", resolved_scene_json(scene)}};
+}
+
+// Results go to DIR.partial and are renamed to DIR only once complete.
+class ResultsDir {
+ public:
+  ResultsDir(const std::string& dir, bool overwrite) : final_(dir), partial_(dir + ".partial") {
+    if (fs::exists(final_) && !overwrite)
+      throw InputError("--out", "", "results directory '" + dir + "' exists; use --overwrite to replace it");
+    fs::remove_all(partial_);
+    fs::create_directories(partial_);
+  }
+  ~ResultsDir() {
+    if (!committed_) {
+      std::error_code ec;
+      fs::remove_all(partial_, ec);
+    }
+  }
+  std::string path(const std::string& name) const { return (fs::path(partial_) / name).string(); }
+  void commit() {
+    fs::remove_all(final_);
+    fs::rename(partial_, final_);
+    committed_ = true;
+  }
+
+ private:
+  std::string final_, partial_;
+  bool committed_ = false;
+};
+
+int run_command(const std::string& scene_path, const std::string& out_dir, const std::vector<std::string>& sets,
+                bool overwrite) {
+  const SceneDescription scene = load_scene(scene_path, sets);
+  ResultsDir dir(out_dir, overwrite);
+  const auto t0 = std::chrono::steady_clock::now();
+  nlohmann::json summary;
+  if (scene.type == SceneType::binary_collision) {
+    const auto r = run_binary_collision(scene);
+    summary = to_json(r);
+    summary["particles"] = 2;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary["wall_seconds"] = wall;
+    summary["particle_steps_per_second"] = 2.0 * double(r.steps) / wall;
+  } else {
+    PvdCollection pvd(dir.path("snapshots.pvd"));
+    int snap_index = 0;
+    RunHooks hooks;
+    hooks.progress = print_progress;
+    hooks.snapshot = [&](const Snapshot& s) {
+      fs::create_directories(dir.path("snapshots"));
+      const std::string name = fmt::format("snapshots/state_{:06d}.vtp", snap_index++);
+      std::vector<std::int32_t> type(s.type.begin(), s.type.end()), id(s.id.begin(), s.id.end());
+      write_vtp(dir.path(name), s.x,
+                {scalar_array("radius", s.radius), vector_array("velocity", s.v), vector_array("omega", s.omega),
+                 int_array("type", type), int_array("id", id)});
+      pvd.add(s.time, name);
+      pvd.write();
+    };
+    RunOutput out = run_incline(scene, hooks);
+    std::fputc('\n', stderr);
+    summary = std::move(out.summary);
+    for (const auto& t : out.tables) write_csv(dir.path(t.name + ".csv"), t.table);
+  }
+  summary.update(provenance(scene));
+  write_json(dir.path("summary.json"), summary);
+  dir.commit();
+  std::cout << "results in " << out_dir << "\n";
+  return 0;
+}
+
+int prepare_command(const std::string& scene_path, const std::string& data_path, const std::vector<std::string>& sets) {
+  const SceneDescription scene = load_scene(scene_path, sets);
+  if (scene.type != SceneType::incline) throw InputError(scene_path, "scene.type", "prepare needs an incline scene");
+  RunHooks hooks;
+  hooks.progress = print_progress;
+  const LammpsData data = prepare_incline(scene, hooks);
+  std::fputc('\n', stderr);
+  if (auto parent = fs::path(data_path).parent_path(); !parent.empty()) fs::create_directories(parent);
+  write_lammps_data(data_path, data);
+  std::cout << "wrote " << data.atoms.size() << " atoms to " << data_path
+            << " (types: 1 flowing, 2 wall, 3 tracer; use initial.frozen_types = [2], initial.tracer_types = [3])\n";
+  return 0;
+}
+
+// The thin 3D incline from a settled start, timed over `steps` steps after a
+// warm-up. The settled state is kept as a LAMMPS data file so that the
+// LAMMPS side (bench/run_lammps.sh) runs the very same beads.
+int bench_command(const std::string& name, const std::string& out_dir, std::uint64_t steps) {
+  const fs::path scene_path = fs::path(GRANSEG_SOURCE_DIR) / "experiments" / "bench" / (name + ".toml");
+  if (!fs::exists(scene_path))
+    throw InputError(scene_path.string(), "", "no such benchmark '" + name + "' (known: incline3d-thin)");
+  SceneDescription scene = load_scene(scene_path.string(), {});
+  fs::create_directories(out_dir);
+  const std::string data_path = (fs::path(out_dir) / (name + ".data")).string();
+  if (!fs::exists(data_path)) {
+    std::cerr << "preparing the settled bed (once; kept in " << data_path << ")\n";
+    RunHooks hooks;
+    hooks.progress = print_progress;
+    write_lammps_data(data_path, prepare_incline(scene, hooks));
+    std::fputc('\n', stderr);
+  }
+  scene.initial.lammps_data = data_path;
+  scene.initial.frozen_types = {2};
+  scene.initial.tracer_types = {3};
+  const FlowTiming t = time_incline_flow(scene, 200, steps);
+  nlohmann::json js{{"code", "granseg"},
+                    {"case", name},
+                    {"atoms", t.particles},
+                    {"steps", t.steps},
+                    {"loop_seconds", t.seconds},
+                    {"particle_steps_per_second", t.particle_steps_per_second},
+                    {"neighbour_rebuilds", t.rebuilds},
+                    {"threads", 1},
+                    {"data_file", data_path},
+                    {"git_revision", build_info::git_revision},
+                    {"compiler", build_info::compiler}};
+  write_json((fs::path(out_dir) / (name + "-granseg.json")).string(), js);
+  std::cout << js.dump() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"granseg: soft-sphere DEM for size segregation in dry granular flows"};
+  app.require_subcommand(1);
+
+  std::string scene_path, out_dir, data_path, bench_name, bench_out = "results/bench";
+  std::vector<std::string> sets;
+  bool overwrite = false;
+  std::uint64_t bench_steps = 2000;
+
+  auto* run = app.add_subcommand("run", "run a scene and write its results");
+  run->add_option("scene", scene_path, "scene file (TOML)")->required();
+  run->add_option("--out", out_dir, "results directory")->required();
+  run->add_option("--set", sets, "override a scene key: dotted.key=value (repeatable)");
+  run->add_flag("--overwrite", overwrite, "replace an existing results directory");
+
+  auto* prepare = app.add_subcommand("prepare", "build a scene's initial state and write it as LAMMPS data");
+  prepare->add_option("scene", scene_path, "scene file (TOML)")->required();
+  prepare->add_option("--data", data_path, "LAMMPS data file to write")->required();
+  prepare->add_option("--set", sets, "override a scene key: dotted.key=value (repeatable)");
+
+  auto* bench = app.add_subcommand("bench", "time a benchmark case");
+  bench->add_option("case", bench_name, "benchmark: incline3d-thin")->required();
+  bench->add_option("--out", bench_out, "where the settled state and the figures go");
+  bench->add_option("--steps", bench_steps, "timed steps");
+
+  app.add_subcommand("keys", "list every scene key with its default, range and meaning");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (*run) return run_command(scene_path, out_dir, sets, overwrite);
+    if (*prepare) return prepare_command(scene_path, data_path, sets);
+    if (*bench) return bench_command(bench_name, bench_out, bench_steps);
+    std::cout << scene_schema_markdown();
+    return 0;
+  } catch (const InputError& e) {
+    std::cerr << "granseg: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "granseg: error: " << e.what() << "\n";
+    return 1;
+  }
+}

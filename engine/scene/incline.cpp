@@ -1,0 +1,551 @@
+#include "scene/incline.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include "io/input_error.hpp"
+#include "observables/series_analysis.hpp"
+#include "scene/dispatch.hpp"
+#include "scene/model_factory.hpp"
+#include "scene/state_exchange.hpp"
+
+namespace granseg {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+template <int D>
+double horizontal_area(const Box<D>& box) {
+  double a = 1.0;
+  for (int k = 0; k < D - 1; ++k) a *= box.length(k);
+  return a;  // 2D: a length
+}
+
+// Mean bead measure (volume, or area for disks) for diameters uniform in d(1 +- p).
+template <int D>
+double mean_bead_measure(const SceneDescription& s) {
+  const double a = 0.5 * s.beads.diameter * (1 - s.beads.polydispersity);
+  const double b = 0.5 * s.beads.diameter * (1 + s.beads.polydispersity);
+  const double moment = b > a ? (std::pow(b, D + 1) - std::pow(a, D + 1)) / ((D + 1) * (b - a)) : std::pow(a, D);
+  return Dim<D>::measure(1.0) * moment;
+}
+
+template <class Sys>
+class Incline {
+ public:
+  static constexpr int D = Sys::dimension;
+  using Vec = typename Sys::Vec;
+
+  Incline(const SceneDescription& s, const RunHooks& hooks) : s_(s), hooks_(hooks), rng_(s.run.seed) {
+    configure_contact(sys_, s);
+    d_ = s.beads.diameter;
+  }
+
+  void prepare() {
+    if (!s_.initial.lammps_data.empty()) {
+      const auto data = read_lammps_data(s_.initial.lammps_data);
+      from_lammps_data<D>(data, s_, s_.initial.lammps_data, sys_.p, sys_.box);
+      check_initial_overlaps();
+      sys_.sticky_plane = true;
+      sys_.reset();
+    } else {
+      make_box();
+      place_beads_at_random();
+      settle();
+    }
+    bool has_tracers = false;
+    for (int t : sys_.p.type) has_tracers |= t == BeadType::tracer;
+    if (!has_tracers) release_tracers();
+  }
+
+  RunOutput flow();
+
+  LammpsData state() const { return to_lammps_data<D>(sys_.p, sys_.box, s_, "granseg incline state"); }
+
+  FlowTiming time_flow(std::uint64_t warmup, std::uint64_t steps) {
+    tilt();
+    for (std::uint64_t k = 0; k < warmup; ++k) sys_.step();
+    const std::size_t builds0 = sys_.rebuilds();
+    const auto t0 = Clock::now();
+    for (std::uint64_t k = 0; k < steps; ++k) sys_.step();
+    FlowTiming t;
+    t.seconds = seconds_since(t0);
+    t.particles = sys_.p.size();
+    t.steps = steps;
+    t.particle_steps_per_second = double(t.particles) * double(steps) / t.seconds;
+    t.rebuilds = sys_.rebuilds() - builds0;
+    return t;
+  }
+
+ private:
+  const SceneDescription& s_;
+  const RunHooks& hooks_;
+  std::mt19937_64 rng_;
+  Sys sys_;
+  double d_ = 0;
+  std::int64_t next_id_ = 1;
+  nlohmann::json preparation_;
+
+  double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
+
+  void make_box() {
+    sys_.box.lo.setZero();
+    sys_.box.hi.setZero();
+    sys_.box.hi[0] = s_.incline.length * d_;
+    sys_.box.periodic[0] = true;
+    if constexpr (D == 3) {
+      sys_.box.hi[1] = s_.incline.width * d_;
+      sys_.box.periodic[1] = true;
+    }
+  }
+
+  void check_initial_overlaps() {
+    // Overlaps larger than 1% of the smaller diameter mean a broken state.
+    Sys probe;
+    probe.p = sys_.p;
+    probe.box = sys_.box;
+    probe.set_skin(0.0);
+    probe.reset();
+    for (const auto* block : {&probe.pairs.small, &probe.pairs.large})
+      for (const auto& pr : block->pairs) {
+        const Vec dx = probe.p.x[pr.i] - (probe.p.x[pr.j] + probe.pairs.images.shift[pr.image]);
+        const double overlap = probe.p.radius[pr.i] + probe.p.radius[pr.j] - dx.norm();
+        const double allowed = 0.02 * std::min(probe.p.radius[pr.i], probe.p.radius[pr.j]);
+        if (overlap > allowed)
+          throw InputError(s_.initial.lammps_data, "initial.lammps_data",
+                           "atoms " + std::to_string(probe.p.id[pr.i]) + " and " + std::to_string(probe.p.id[pr.j]) +
+                               " overlap by " + std::to_string(overlap) + " m; allowed at most 1% of the smaller diameter");
+      }
+  }
+
+  std::size_t bed_bead_count() const {
+    if (s_.incline.beads > 0) return static_cast<std::size_t>(s_.incline.beads);
+    const double phi = s_.incline.packing_estimate > 0 ? s_.incline.packing_estimate : (D == 3 ? 0.55 : 0.78);
+    return static_cast<std::size_t>(
+        std::llround(phi * horizontal_area<D>(sys_.box) * s_.incline.thickness / mean_bead_measure<D>(s_)));
+  }
+
+  // Random sequential placement without overlaps in a box of fill_height_factor
+  // times the target thickness (raised when it is too full to place a bead).
+  void place_beads_at_random() {
+    const std::size_t n = bed_bead_count();
+    const double rmax = 0.5 * d_ * (1 + s_.beads.polydispersity);
+    double height = std::max(s_.incline.fill_height_factor * s_.incline.thickness, 4 * rmax);
+    const double cell = 2 * rmax;
+    std::array<int, D> nc{};
+    for (int k = 0; k < D - 1; ++k) nc[k] = std::max(1, int(sys_.box.length(k) / cell));
+    auto cell_of = [&](const Vec& x, int k) {
+      if (k == D - 1) return int(x[k] / cell);
+      return std::min(nc[k] - 1, int(x[k] / sys_.box.length(k) * nc[k]));
+    };
+    std::vector<std::vector<std::uint32_t>> grid;
+    auto key = [&](std::array<int, D> c) {
+      std::size_t idx = c[D - 1];
+      for (int k = D - 2; k >= 0; --k) idx = idx * nc[k] + c[k];
+      return idx;
+    };
+    auto ensure = [&](std::size_t idx) { if (idx >= grid.size()) grid.resize(idx + 1); };
+    for (std::size_t b = 0; b < n; ++b) {
+      const double r = 0.5 * d_ * (1 + s_.beads.polydispersity * uniform(-1, 1));
+      for (int attempt = 0;; ++attempt) {
+        if (attempt > 0 && attempt % 2000 == 0) height *= 1.1;
+        Vec x;
+        for (int k = 0; k < D - 1; ++k) x[k] = uniform(0, sys_.box.length(k));
+        x[D - 1] = uniform(r, height - r);
+        std::array<int, D> c;
+        for (int k = 0; k < D; ++k) c[k] = cell_of(x, k);
+        bool free = true;
+        for (int st = 0; st < (D == 2 ? 9 : 27) && free; ++st) {
+          std::array<int, D> cn;
+          int rest = st;
+          for (int k = 0; k < D; ++k, rest /= 3) cn[k] = c[k] + rest % 3 - 1;
+          if (cn[D - 1] < 0) continue;
+          for (int k = 0; k < D - 1; ++k) cn[k] = (cn[k] + nc[k]) % nc[k];
+          const std::size_t idx = key(cn);
+          if (idx >= grid.size()) continue;
+          for (std::uint32_t j : grid[idx]) {
+            Vec dx = x - sys_.p.x[j];
+            dx += sys_.box.minimum_image_shift(dx);
+            const double rs = r + sys_.p.radius[j];
+            if (dx.squaredNorm() < rs * rs) { free = false; break; }
+          }
+        }
+        if (!free) continue;
+        const std::size_t idx = key(c);
+        ensure(idx);
+        grid[idx].push_back(static_cast<std::uint32_t>(sys_.p.size()));
+        sys_.p.add(x, r, bead_mass<D>(s_, r), BeadType::flowing, next_id_++);
+        break;
+      }
+    }
+    preparation_["placed_beads"] = n;
+    preparation_["placement_height"] = height;
+  }
+
+  double mobile_kinetic_energy_per_bead() const {
+    std::size_t mobile = 0;
+    for (std::size_t i = 0; i < sys_.p.size(); ++i) mobile += !sys_.p.is_wall(i);
+    return mobile ? sys_.kinetic_energy() / double(mobile) : 0.0;
+  }
+
+  // Falls under vertical gravity on the sticky plane until the kinetic energy
+  // per mobile bead is below incline.settle_kinetic_energy.
+  void settle() {
+    sys_.gravity.setZero();
+    sys_.gravity[D - 1] = -s_.material.gravity;
+    sys_.sticky_plane = true;
+    sys_.reset();
+    const auto t0 = Clock::now();
+    auto last_report = t0;
+    const std::uint64_t chunk = std::max<std::uint64_t>(1, std::llround(0.01 / sys_.dt));
+    bool settled = false;
+    while (sys_.time < s_.incline.settle_max_time) {
+      for (std::uint64_t k = 0; k < chunk; ++k) sys_.step();
+      if (sys_.time > 0.1 && mobile_kinetic_energy_per_bead() < s_.incline.settle_kinetic_energy) {
+        settled = true;
+        break;
+      }
+      if (hooks_.progress && seconds_since(last_report) > s_.run.progress_interval) {
+        last_report = Clock::now();
+        const double rate = sys_.steps / seconds_since(t0);
+        hooks_.progress({"settling", sys_.time, s_.incline.settle_max_time, rate,
+                         (s_.incline.settle_max_time - sys_.time) / sys_.dt / rate, ""});
+      }
+    }
+    preparation_["settled"] = settled;
+    preparation_["settle_time"] = sys_.time;
+    preparation_["settle_steps"] = sys_.steps;
+    preparation_["settle_wall_seconds"] = seconds_since(t0);
+    preparation_["settle_kinetic_energy_per_bead"] = mobile_kinetic_energy_per_bead();
+  }
+
+  double top_of_flowing(const Vec& axis_point, double radius) const {
+    // Highest bead top within a horizontal distance `radius` of the point.
+    double top = 0.0;
+    for (std::size_t i = 0; i < sys_.p.size(); ++i) {
+      if (sys_.p.type[i] == BeadType::wall) continue;
+      Vec dx = sys_.p.x[i] - axis_point;
+      dx[D - 1] = 0.0;
+      dx += sys_.box.minimum_image_shift(dx);
+      if (dx.squaredNorm() < radius * radius) top = std::max(top, sys_.p.x[i][D - 1] + sys_.p.radius[i]);
+    }
+    return top;
+  }
+
+  double base_top() const {
+    double top = 0.0;
+    for (std::size_t i = 0; i < sys_.p.size(); ++i)
+      if (sys_.p.type[i] == BeadType::wall) top = std::max(top, sys_.p.x[i][D - 1] + sys_.p.radius[i]);
+    return top;
+  }
+
+  void release_tracers() {
+    const auto& t = s_.tracers;
+    const double rt = 0.5 * t.size_ratio * d_;
+    double small_volume = 0.0;
+    for (std::size_t i = 0; i < sys_.p.size(); ++i)
+      if (sys_.p.type[i] == BeadType::flowing) small_volume += Dim<D>::measure(sys_.p.radius[i]);
+    // volume_fraction = tracer volume / (tracer + small-bead volume)
+    const std::size_t count =
+        t.volume_fraction > 0
+            ? std::max<std::size_t>(1, std::llround(t.volume_fraction / (1 - t.volume_fraction) * small_volume /
+                                                   Dim<D>::measure(rt)))
+            : static_cast<std::size_t>(t.count);
+    if (count == 0) return;
+    const double z_base = base_top();
+    std::vector<Vec> placed;
+    auto clear_of_tracers = [&](const Vec& x) {
+      for (const auto& y : placed) {
+        Vec dx = x - y;
+        dx += sys_.box.minimum_image_shift(dx);
+        if (dx.squaredNorm() < 4 * rt * rt) return false;
+      }
+      return true;
+    };
+    for (std::size_t n = 0; n < count; ++n) {
+      Vec x;
+      bool ok = false;
+      for (int attempt = 0; attempt < 1000 && !ok; ++attempt) {
+        for (int k = 0; k < D - 1; ++k) x[k] = uniform(0, sys_.box.length(k));
+        const double surface = top_of_flowing(x, rt + d_);
+        switch (t.release) {
+          case TracerRelease::surface: x[D - 1] = surface + rt + 0.05 * d_; break;
+          case TracerRelease::bottom: x[D - 1] = z_base + rt + 0.01 * d_; break;
+          case TracerRelease::random: x[D - 1] = uniform(z_base + rt, std::max(z_base + rt, surface - rt)); break;
+        }
+        ok = clear_of_tracers(x);
+      }
+      if (!ok) {  // crowded: stack above the highest tracer
+        double zmax = 0;
+        for (const auto& y : placed) zmax = std::max(zmax, y[D - 1]);
+        x[D - 1] = zmax + 2 * rt + 0.05 * d_;
+      }
+      placed.push_back(x);
+    }
+    // Flowing beads overlapping a tracer make room.
+    std::vector<bool> drop(sys_.p.size(), false);
+    std::size_t removed = 0;
+    for (std::size_t i = 0; i < sys_.p.size(); ++i) {
+      if (sys_.p.type[i] != BeadType::flowing) continue;
+      for (const auto& y : placed) {
+        Vec dx = sys_.p.x[i] - y;
+        dx += sys_.box.minimum_image_shift(dx);
+        const double rs = rt + sys_.p.radius[i];
+        if (dx.squaredNorm() < rs * rs) { drop[i] = true; ++removed; break; }
+      }
+    }
+    sys_.p.remove(drop);
+    std::int64_t id = 0;
+    for (auto v : sys_.p.id) id = std::max(id, v);
+    for (const auto& y : placed) sys_.p.add(y, rt, bead_mass<D>(s_, rt), BeadType::tracer, ++id);
+    sys_.reset();
+    preparation_["tracers_released"] = count;
+    preparation_["beads_removed_for_tracers"] = removed;
+  }
+
+  void tilt() {
+    const double th = s_.slope_deg * std::numbers::pi / 180.0;
+    sys_.gravity.setZero();
+    sys_.gravity[0] = s_.material.gravity * std::sin(th);
+    sys_.gravity[D - 1] = -s_.material.gravity * std::cos(th);
+    sys_.sticky_plane = true;  // a flowing bead that reaches z = 0 would stick, as during the deposit
+    sys_.time = 0.0;
+    sys_.steps = 0;
+  }
+
+  Snapshot snapshot() const {
+    Snapshot snap;
+    snap.time = sys_.time;
+    for (std::size_t i = 0; i < sys_.p.size(); ++i) {
+      std::array<double, 3> x{}, v{}, w{};
+      if constexpr (D == 2) {
+        x = {sys_.p.x[i][0], 0.0, sys_.p.x[i][1]};
+        v = {sys_.p.v[i][0], 0.0, sys_.p.v[i][1]};
+        w = {0.0, -sys_.p.w[i], 0.0};  // about +y in (x, y, z) with z up: the (x, z) plane's normal is -y
+      } else {
+        for (int k = 0; k < 3; ++k) x[k] = sys_.p.x[i][k], v[k] = sys_.p.v[i][k], w[k] = sys_.p.w[i][k];
+      }
+      snap.x.push_back(x);
+      snap.v.push_back(v);
+      snap.omega.push_back(w);
+      snap.radius.push_back(sys_.p.radius[i]);
+      snap.type.push_back(sys_.p.type[i]);
+      snap.id.push_back(sys_.p.id[i]);
+    }
+    return snap;
+  }
+};
+
+}  // namespace
+
+namespace {
+
+// Samples of the flow: tracer positions, the mean velocity, depth profiles.
+template <int D>
+struct FlowSamples {
+  std::vector<double> t, mean_vx, kinetic_energy;
+  std::vector<std::vector<std::array<double, 3>>> tracer_xyz;  // [tracer][sample]
+  std::vector<std::vector<double>> volume, mobile_volume, vx_volume;  // [sample][bin]
+};
+
+template <class Sys>
+RunOutput Incline<Sys>::flow() {
+  tilt();
+  auto& p = sys_.p;
+  const double bin = s_.run.profile_bin * d_;
+  const double area = horizontal_area<D>(sys_.box);
+  std::vector<std::size_t> tracers;
+  std::size_t walls = 0, flowing = 0;
+  double wall_cover = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.type[i] == BeadType::tracer) tracers.push_back(i);
+    if (p.type[i] == BeadType::wall) {
+      ++walls;
+      wall_cover += D == 3 ? std::numbers::pi * p.radius[i] * p.radius[i] : 2 * p.radius[i];
+    }
+    flowing += p.type[i] == BeadType::flowing;
+  }
+  // Bead indices stay fixed during the flow (freezing and wrapping keep them),
+  // so tracers are followed by index and reported by id.
+  FlowSamples<D> fs;
+  fs.tracer_xyz.resize(tracers.size());
+
+  auto sample = [&] {
+    fs.t.push_back(sys_.time);
+    for (std::size_t k = 0; k < tracers.size(); ++k) {
+      const Vec u = sys_.unwrapped(tracers[k]);
+      std::array<double, 3> xyz{};
+      xyz[0] = u[0];
+      xyz[2] = u[D - 1];
+      if constexpr (D == 3) xyz[1] = u[1];
+      fs.tracer_xyz[k].push_back(xyz);
+    }
+    double vx = 0.0;
+    std::size_t nflow = 0;
+    std::vector<double> vol, mvol, vxvol;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double z = p.x[i][D - 1], r = p.radius[i];
+      if (p.type[i] == BeadType::flowing) vx += p.v[i][0], ++nflow;
+      const std::size_t b0 = static_cast<std::size_t>(std::max(0.0, std::floor((z - r) / bin)));
+      const std::size_t b1 = static_cast<std::size_t>(std::max(0.0, std::floor((z + r) / bin)));
+      if (b1 >= vol.size()) vol.resize(b1 + 1, 0.0), mvol.resize(b1 + 1, 0.0), vxvol.resize(b1 + 1, 0.0);
+      for (std::size_t b = b0; b <= b1; ++b) {
+        const double v = volume_in_slab<D>(r, z, b * bin, (b + 1) * bin);
+        vol[b] += v;
+        if (!p.is_wall(i)) mvol[b] += v, vxvol[b] += v * p.v[i][0];
+      }
+    }
+    fs.mean_vx.push_back(nflow ? vx / double(nflow) : 0.0);
+    fs.kinetic_energy.push_back(sys_.kinetic_energy());
+    fs.volume.push_back(std::move(vol));
+    fs.mobile_volume.push_back(std::move(mvol));
+    fs.vx_volume.push_back(std::move(vxvol));
+  };
+
+  const std::uint64_t total = static_cast<std::uint64_t>(std::llround(s_.run.duration / sys_.dt));
+  const std::uint64_t every = std::max<std::uint64_t>(1, std::llround(s_.run.sample_interval / sys_.dt));
+  const std::uint64_t snap_every =
+      s_.run.snapshot_interval > 0 ? std::max<std::uint64_t>(1, std::llround(s_.run.snapshot_interval / sys_.dt)) : 0;
+  const std::size_t builds0 = sys_.rebuilds();
+  const auto t0 = Clock::now();
+  auto last_report = t0;
+  sample();
+  if (snap_every && hooks_.snapshot) hooks_.snapshot(snapshot());
+  for (std::uint64_t n = 1; n <= total; ++n) {
+    sys_.step();
+    if (n % every == 0) sample();
+    if (snap_every && n % snap_every == 0 && hooks_.snapshot) hooks_.snapshot(snapshot());
+    if (hooks_.progress && (n & 255) == 0 && seconds_since(last_report) > s_.run.progress_interval) {
+      last_report = Clock::now();
+      const double rate = n / seconds_since(t0);
+      std::string detail;
+      if (!tracers.empty()) detail = "tracer z = " + std::to_string(sys_.p.x[tracers[0]][D - 1]) + " m";
+      hooks_.progress({"flow", sys_.time, s_.run.duration, rate, double(total - n) / rate, detail});
+    }
+  }
+  const double wall = seconds_since(t0);
+
+  // Steady flow: MSER-5 truncation of the mean-velocity series.
+  const std::size_t k0 = mser_truncation(fs.mean_vx);
+  const std::size_t ns = fs.t.size();
+  const auto vstat = mean_std(std::span(fs.mean_vx).subspan(k0));
+
+  std::size_t nbins = 0;
+  for (std::size_t k = k0; k < ns; ++k) nbins = std::max(nbins, fs.volume[k].size());
+  std::vector<double> zc(nbins), phi(nbins, 0.0), vxp(nbins, 0.0), mv(nbins, 0.0);
+  for (std::size_t k = k0; k < ns; ++k)
+    for (std::size_t b = 0; b < fs.volume[k].size(); ++b) {
+      phi[b] += fs.volume[k][b];
+      mv[b] += fs.mobile_volume[k][b];
+      vxp[b] += fs.vx_volume[k][b];
+    }
+  Table profiles{{"z", "z_over_d", "packing_fraction", "vx"}, {}};
+  for (std::size_t b = 0; b < nbins; ++b) {
+    zc[b] = (b + 0.5) * bin;
+    phi[b] /= double(ns - k0) * area * bin;
+    const double vx = mv[b] > 0 ? vxp[b] / mv[b] : std::numeric_limits<double>::quiet_NaN();
+    profiles.rows.push_back({zc[b], zc[b] / d_, phi[b], vx});
+  }
+  const FreeSurface surface = free_surface_height(zc, phi, d_);
+
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  auto opt = [&](const std::optional<double>& v) { return v ? num(*v) : nlohmann::json(nullptr); };
+  nlohmann::json js;
+  js["h_max"] = num(surface.h_max);
+  js["h_max_d"] = num(surface.h_max / d_);
+  js["bulk_packing_fraction"] = num(surface.bulk);
+  js["mean_velocity"] = num(vstat.mean);
+  js["mean_velocity_std"] = num(vstat.stddev);
+  js["flow_transient_end_time"] = fs.t.empty() ? 0.0 : fs.t[std::min(k0, ns - 1)];
+
+  Table tracer_table{D == 3 ? std::vector<std::string>{"t", "tracer", "x", "y", "z"}
+                            : std::vector<std::string>{"t", "tracer", "x", "z"}, {}};
+  nlohmann::json jt = nlohmann::json::array();
+  std::vector<double> depths;
+  for (std::size_t k = 0; k < tracers.size(); ++k) {
+    std::vector<double> x(ns), z(ns);
+    for (std::size_t m = 0; m < ns; ++m) {
+      x[m] = fs.tracer_xyz[k][m][0];
+      z[m] = fs.tracer_xyz[k][m][2];
+      const auto& q = fs.tracer_xyz[k][m];
+      if constexpr (D == 3) tracer_table.rows.push_back({fs.t[m], double(p.id[tracers[k]]), q[0], q[1], q[2]});
+      else tracer_table.rows.push_back({fs.t[m], double(p.id[tracers[k]]), q[0], q[2]});
+    }
+    const TracerMigration mig = analyse_tracer(fs.t, x, z, d_);
+    depths.push_back(mig.h);
+    jt.push_back({{"id", p.id[tracers[k]]},
+                  {"diameter", 2 * p.radius[tracers[k]]},
+                  {"size_ratio", 2 * p.radius[tracers[k]] / d_},
+                  {"z_release", num(mig.z_release)},
+                  {"h", num(mig.h)},
+                  {"h_std", num(mig.h_std)},
+                  {"h_over_h_max", num(mig.h / surface.h_max)},
+                  {"h_samples", mig.h_samples},
+                  {"transient_end_time", num(mig.transient_end_time)},
+                  {"migrated", mig.migrated},
+                  {"v_sink", opt(mig.v_sink)},
+                  {"v_sink_stderr", opt(mig.v_sink_stderr)},
+                  {"settling_time", opt(mig.settling_time)},
+                  {"settling_distance_d", opt(mig.settling_distance_d)}});
+  }
+  js["tracers"] = jt;
+  if (depths.size() > 1) {
+    const auto ds = mean_std(depths);
+    js["tracer_depths"] = {{"count", ds.n}, {"mean", num(ds.mean)}, {"std", num(ds.stddev)},
+                           {"mean_over_h_max", num(ds.mean / surface.h_max)}};
+  }
+  js["steps"] = total;
+  js["time_step"] = sys_.dt;
+  js["particles"] = p.size();
+  js["flowing_beads"] = flowing;
+  js["wall_beads"] = walls;
+  js["tracer_count"] = tracers.size();
+  js["base_areal_compacity"] = wall_cover / area;
+  js["wall_seconds"] = wall;
+  js["particle_steps_per_second"] = double(p.size()) * double(total) / wall;
+  js["neighbour_rebuilds"] = sys_.rebuilds() - builds0;
+  js["preparation"] = preparation_;
+
+  Table series{{"t", "mean_vx", "kinetic_energy"}, {}};
+  for (std::size_t m = 0; m < ns; ++m) series.rows.push_back({fs.t[m], fs.mean_vx[m], fs.kinetic_energy[m]});
+
+  RunOutput out;
+  out.summary = std::move(js);
+  out.tables.push_back({"tracers", std::move(tracer_table)});
+  out.tables.push_back({"profiles", std::move(profiles)});
+  out.tables.push_back({"flow", std::move(series)});
+  return out;
+}
+
+}  // namespace
+
+RunOutput run_incline(const SceneDescription& s, const RunHooks& hooks) {
+  return dispatch_system(s, [&]<class Sys>() {
+    Incline<Sys> scene(s, hooks);
+    scene.prepare();
+    return scene.flow();
+  });
+}
+
+LammpsData prepare_incline(const SceneDescription& s, const RunHooks& hooks) {
+  return dispatch_system(s, [&]<class Sys>() {
+    Incline<Sys> scene(s, hooks);
+    scene.prepare();
+    return scene.state();
+  });
+}
+
+FlowTiming time_incline_flow(const SceneDescription& s, std::uint64_t warmup, std::uint64_t steps) {
+  return dispatch_system(s, [&]<class Sys>() {
+    RunHooks none;
+    Incline<Sys> scene(s, none);
+    scene.prepare();
+    return scene.time_flow(warmup, steps);
+  });
+}
+
+}  // namespace granseg

@@ -1,0 +1,32 @@
+// Scene "incline": the paper's rough incline, 2D and 3D.
+//  1. Beads placed at random fall on a sticky plane; those touching z = 0
+//     freeze and form the rough base (paper, "The numerical method").
+//  2. Tracers are released at the surface, the bottom or at random.
+//  3. Gravity is tilted by the slope and the bed flows, periodic along x
+//     (and y in 3D); observables are sampled every run.sample_interval.
+#pragma once
+
+#include "io/lammps_data.hpp"
+#include "scene/description.hpp"
+#include "scene/run_output.hpp"
+
+namespace granseg {
+
+RunOutput run_incline(const SceneDescription& s, const RunHooks& hooks);
+
+// Steps 1 and 2 only (or the state of initial.lammps_data with tracers
+// released), as a LAMMPS data file's content: for side-by-side runs.
+LammpsData prepare_incline(const SceneDescription& s, const RunHooks& hooks);
+
+// Flows the prepared state of `s` for `steps` steps without observers and
+// returns particle-steps per second of the timed part (after `warmup` steps).
+struct FlowTiming {
+  std::size_t particles = 0;
+  std::uint64_t steps = 0;
+  double seconds = 0;
+  double particle_steps_per_second = 0;
+  std::size_t rebuilds = 0;
+};
+FlowTiming time_incline_flow(const SceneDescription& s, std::uint64_t warmup, std::uint64_t steps);
+
+}  // namespace granseg

@@ -1,0 +1,54 @@
+// What a scene run hands back: a summary, named tables, and hooks through
+// which the caller sees progress and snapshots. The engine writes no files;
+// the caller (app/) turns these into summary.json, CSV and .vtp files.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace granseg {
+
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+};
+
+struct NamedTable {
+  std::string name;  // file stem, e.g. "tracers"
+  Table table;
+};
+
+struct RunOutput {
+  nlohmann::json summary;
+  std::vector<NamedTable> tables;
+};
+
+// Bead state in 3D coordinates (2D scenes put their vertical axis in z, y = 0).
+struct Snapshot {
+  double time = 0;
+  std::vector<std::array<double, 3>> x, v, omega;
+  std::vector<double> radius;
+  std::vector<int> type;
+  std::vector<std::int64_t> id;
+};
+
+struct Progress {
+  std::string phase;       // "settling" or "flow"
+  double sim_time = 0;     // within the phase [s]
+  double phase_time = 0;   // the phase's planned length [s] (settling: its maximum)
+  double steps_per_second = 0;
+  double eta_seconds = 0;  // for the phase
+  std::string detail;      // e.g. the first tracer's height, to watch a long run
+};
+
+struct RunHooks {
+  std::function<void(const Progress&)> progress;
+  std::function<void(const Snapshot&)> snapshot;
+};
+
+}  // namespace granseg

@@ -1,0 +1,135 @@
+// The granseg command line end to end: results files of a run, and bad input
+// refused with exit status 2, a message naming file and key, and no results
+// directory left behind.
+#define BOOST_TEST_MODULE cli
+#include <boost/test/unit_test.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+struct Result {
+  int status;
+  std::string output;
+};
+
+const fs::path work = fs::temp_directory_path() / "granseg_test_cli";
+
+Result granseg(const std::string& args) {
+  fs::create_directories(work);
+  const fs::path log = work / "output.txt";
+  const std::string cmd = std::string(GRANSEG_BINARY) + " " + args + " >" + log.string() + " 2>&1";
+  const int raw = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
+}
+
+fs::path write_file(const std::string& name, const std::string& text) {
+  fs::create_directories(work);
+  const fs::path p = work / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+const std::string tiny_incline = R"(
+[scene]
+type = "incline"
+dimension = 2
+slope_deg = 22.0
+size_ratio = 2.0
+[incline]
+length = 12
+thickness = 0.04
+[tracers]
+count = 1
+release = "bottom"
+[run]
+duration = 0.05
+sample_interval = 0.005
+snapshot_interval = 0.025
+)";
+
+void check_refused(const Result& r, const std::vector<std::string>& must_mention, const fs::path& out) {
+  BOOST_TEST(r.status == 2, "status " << r.status << ": " << r.output);
+  for (const auto& word : must_mention) BOOST_TEST(r.output.find(word) != std::string::npos, "'" << word << "' missing in: " << r.output);
+  BOOST_TEST(!fs::exists(out));
+  BOOST_TEST(!fs::exists(out.string() + ".partial"));
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(binary_collision_writes_summary) {
+  const fs::path out = work / "collision";
+  fs::remove_all(out);
+  const auto r = granseg(std::string("run ") + GRANSEG_SOURCE_DIR "/experiments/binary_collision.toml --out " +
+                         out.string() + " --set contact.restitution=0.6");
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.output);
+  const auto js = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  BOOST_TEST(std::abs(js["restitution"].get<double>() - 0.6) < 1e-3);
+  BOOST_TEST(std::abs(js["contact_time"].get<double>() / 1e-4 - 1.0) < 5e-3);
+  BOOST_TEST(js.contains("tangential_restitution"));
+  BOOST_TEST(js["scene"]["contact"]["restitution"].get<double>() == 0.6);
+  BOOST_TEST(js.contains("git_revision"));
+}
+
+BOOST_AUTO_TEST_CASE(incline_writes_every_result) {
+  const fs::path scene = write_file("tiny.toml", tiny_incline);
+  const fs::path out = work / "incline";
+  fs::remove_all(out);
+  const auto r = granseg("run " + scene.string() + " --out " + out.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.output);
+  const auto js = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  for (const char* key : {"h_max", "mean_velocity", "steps", "particles", "wall_seconds", "particle_steps_per_second",
+                          "git_revision", "scene", "tracers"})
+    BOOST_TEST(js.contains(key), key);
+  BOOST_REQUIRE(js["tracers"].size() == 1);
+  for (const char* key : {"h", "h_std", "v_sink", "settling_distance_d"}) BOOST_TEST(js["tracers"][0].contains(key), key);
+  for (const char* file : {"tracers.csv", "profiles.csv", "flow.csv", "snapshots.pvd", "snapshots/state_000000.vtp"})
+    BOOST_TEST(fs::exists(out / file), file);
+  // An existing results directory is not overwritten unless asked.
+  const auto again = granseg("run " + scene.string() + " --out " + out.string());
+  BOOST_TEST(again.status == 2);
+  BOOST_TEST(fs::exists(out / "summary.json"));
+}
+
+BOOST_AUTO_TEST_CASE(unknown_key_is_refused) {
+  const fs::path scene = write_file("typo.toml", tiny_incline + "[contact]\nrestitutoin = 0.5\n");
+  const fs::path out = work / "typo";
+  check_refused(granseg("run " + scene.string() + " --out " + out.string()), {"typo.toml", "contact.restitutoin", "restitution"}, out);
+}
+
+BOOST_AUTO_TEST_CASE(out_of_range_values_are_refused) {
+  const fs::path scene = write_file("ok.toml", tiny_incline);
+  const fs::path out = work / "range";
+  check_refused(granseg("run " + scene.string() + " --out " + out.string() + " --set contact.restitution=1.5"),
+                {"--set", "contact.restitution", "(0, 1]"}, out);
+  check_refused(granseg("run " + scene.string() + " --out " + out.string() + " --set contact.friction=-0.1"),
+                {"contact.friction"}, out);
+  check_refused(granseg("run " + scene.string() + " --out " + out.string() + " --set integration.steps_per_collision=3"),
+                {"integration.steps_per_collision"}, out);
+  check_refused(granseg("run " + scene.string() + " --out " + out.string() + " --set scene.size_ratio=7"),
+                {"scene.size_ratio"}, out);  // larger than half the 12 d periodic length
+  check_refused(granseg("run " + scene.string() + " --out " + out.string() + " --set run.duration=fast"),
+                {"run.duration"}, out);
+}
+
+BOOST_AUTO_TEST_CASE(overlapping_initial_beads_are_refused) {
+  const fs::path data = write_file("overlap.data",
+                                   "LAMMPS data file\n\n3 atoms\n3 atom types\n\n0 0.06 xlo xhi\n0 0.06 ylo yhi\n"
+                                   "0 0.1 zlo zhi\n\nAtoms # sphere\n\n"
+                                   "1 2 0.006 1308 0.01 0.01 0.003 0 0 0\n"
+                                   "2 1 0.006 1308 0.01 0.01 0.020 0 0 0\n"
+                                   "3 1 0.006 1308 0.01 0.01 0.023 0 0 0\n");
+  const fs::path scene = write_file("from_data.toml",
+                                    "[scene]\ntype = \"incline\"\ndimension = 3\n[tracers]\ncount = 0\n"
+                                    "[initial]\nlammps_data = \"overlap.data\"\nfrozen_types = [2]\n");
+  const fs::path out = work / "overlap";
+  check_refused(granseg("run " + scene.string() + " --out " + out.string()), {"overlap.data", "atoms 2 and 3", "overlap"}, out);
+}

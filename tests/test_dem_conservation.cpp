@@ -1,0 +1,135 @@
+// Conservation and history bookkeeping of the DEM step, 2D and 3D:
+// momentum across periodic images, contact history across neighbour-list
+// rebuilds and periodic wrapping, and the wall bead's infinite mass.
+#define BOOST_TEST_MODULE dem_conservation
+#include <boost/mpl/list.hpp>
+#include <boost/test/unit_test.hpp>
+#include <random>
+
+#include "dem/dem_system.hpp"
+#include "scene/model_factory.hpp"
+
+using namespace granseg;
+
+namespace {
+template <int D>
+struct DimTag { static constexpr int value = D; };
+using Dims = boost::mpl::list<DimTag<2>, DimTag<3>>;
+
+template <int D>
+using System = DemSystem<D, ConstantCollisionTime, true>;
+
+// A dense periodic gas (every direction periodic), random velocities and spins.
+template <int D>
+System<D> periodic_gas(std::uint64_t seed, double skin_in_d) {
+  SceneDescription s;
+  s.dimension = D;
+  System<D> sys;
+  configure_contact(sys, s);
+  sys.set_skin(skin_in_d * s.beads.diameter);
+  const double d = s.beads.diameter;
+  const int per_side = D == 2 ? 12 : 6;
+  for (int k = 0; k < D; ++k) sys.box.hi[k] = per_side * 1.02 * d, sys.box.periodic[k] = true;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int n = 0;
+  const int total = D == 2 ? per_side * per_side : per_side * per_side * per_side;
+  for (int c = 0; c < total; ++c) {
+    typename Dim<D>::Vec x;
+    int rest = c;
+    for (int k = 0; k < D; ++k, rest /= per_side) x[k] = (rest % per_side + 0.5) * 1.02 * d;
+    const double r = 0.5 * d * (1 + 0.05 * u(rng));
+    sys.p.add(x, r, bead_mass<D>(s, r), BeadType::flowing, ++n);
+    for (int k = 0; k < D; ++k) sys.p.v.back()[k] = 0.5 * u(rng);
+    if constexpr (D == 2) sys.p.w.back() = 50 * u(rng);
+    else sys.p.w.back() = 50 * typename Dim<D>::Vec(u(rng), u(rng), u(rng));
+  }
+  sys.reset();
+  return sys;
+}
+
+template <int D>
+typename Dim<D>::Vec momentum(const System<D>& sys) {
+  typename Dim<D>::Vec m = Dim<D>::Vec::Zero();
+  for (std::size_t i = 0; i < sys.p.size(); ++i) m += sys.p.mass[i] * sys.p.v[i];
+  return m;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(momentum_conserved_across_periodic_images, T, Dims) {
+  constexpr int D = T::value;
+  auto sys = periodic_gas<D>(3, 0.1);
+  const auto p0 = momentum<D>(sys);
+  double scale = 0;
+  for (std::size_t i = 0; i < sys.p.size(); ++i) scale += sys.p.mass[i] * sys.p.v[i].norm();
+  int crossings = 0;
+  for (int k = 0; k < 20000; ++k) sys.step();
+  for (const auto& im : sys.p.image)
+    for (int c : im) crossings += c != 0;
+  BOOST_TEST(crossings > 0);  // the test must exercise the periodic images
+  BOOST_TEST((momentum<D>(sys) - p0).norm() / scale < 1e-13);
+}
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(history_survives_rebuilds_and_wrapping, T, Dims) {
+  constexpr int D = T::value;
+  // Same beads, skins of 0.3 d and 0.003 d: the second rebuilds the list
+  // (and wraps positions) every few steps. Pairs not in contact carry no
+  // force, so if history is carried across rebuilds the runs agree to
+  // round-off; a lost tangential history would change forces at O(1).
+  auto a = periodic_gas<D>(5, 0.3);
+  auto b = periodic_gas<D>(5, 0.003);
+  for (int k = 0; k < 4000; ++k) a.step(), b.step();
+  BOOST_TEST(b.rebuilds() > 20 * a.rebuilds());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.p.size(); ++i) {
+    worst = std::max(worst, (a.unwrapped(i) - b.unwrapped(i)).norm());
+    worst = std::max(worst, (a.p.v[i] - b.p.v[i]).norm());
+  }
+  BOOST_TEST_MESSAGE("D=" << D << " rebuilds " << a.rebuilds() << " vs " << b.rebuilds() << ", worst difference " << worst);
+  BOOST_TEST(worst < 1e-9);
+
+  // Control: dropping the history at every rebuild is detected.
+  auto c = periodic_gas<D>(5, 0.003);
+  for (int k = 0; k < 4000; ++k) {
+    const auto before = c.rebuilds();
+    c.step();
+    if (c.rebuilds() != before) c.pairs.clear_state();
+  }
+  double control = 0;
+  for (std::size_t i = 0; i < a.p.size(); ++i) control = std::max(control, (a.p.v[i] - c.p.v[i]).norm());
+  BOOST_TEST(control > 1e3 * std::max(worst, 1e-12));
+}
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(translation_across_the_boundary_changes_nothing, T, Dims) {
+  constexpr int D = T::value;
+  // The same gas shifted by a fraction of the box: beads cross the periodic
+  // boundary at other times, and with other pairs of images, but the physics
+  // must be the same.
+  auto a = periodic_gas<D>(9, 0.1);
+  auto b = periodic_gas<D>(9, 0.1);
+  const double shift = 0.37 * b.box.length(0);
+  for (auto& x : b.p.x) x[0] += shift;
+  b.reset();
+  for (int k = 0; k < 3000; ++k) a.step(), b.step();
+  double worst = 0;
+  for (std::size_t i = 0; i < a.p.size(); ++i) {
+    auto ub = b.unwrapped(i);
+    ub[0] -= shift;
+    worst = std::max(worst, (a.unwrapped(i) - ub).norm());
+  }
+  BOOST_TEST_MESSAGE("D=" << D << " worst position difference " << worst);
+  BOOST_TEST(worst < 1e-9);
+}
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(wall_beads_never_move, T, Dims) {
+  constexpr int D = T::value;
+  auto sys = periodic_gas<D>(11, 0.1);
+  for (std::size_t i = 0; i < sys.p.size(); i += 3) sys.p.freeze(i);
+  sys.reset();
+  std::vector<typename Dim<D>::Vec> x0;
+  for (std::size_t i = 0; i < sys.p.size(); i += 3) x0.push_back(sys.unwrapped(i));
+  for (int k = 0; k < 5000; ++k) sys.step();
+  double moved = 0;
+  for (std::size_t i = 0, n = 0; i < sys.p.size(); i += 3, ++n) moved = std::max(moved, (sys.unwrapped(i) - x0[n]).norm());
+  BOOST_TEST(moved == 0.0);
+}

@@ -1,0 +1,100 @@
+// The incline scene on small beds, 2D and 3D: the base is made as the paper
+// makes it, the bed flows downslope only when tilted, and the observables
+// come out consistent with each other.
+#define BOOST_TEST_MODULE incline
+#include <boost/mpl/list.hpp>
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <filesystem>
+
+#include "io/lammps_data.hpp"
+
+#include "io/scene_file.hpp"
+#include "scene/incline.hpp"
+
+using namespace granseg;
+
+namespace {
+template <int D>
+struct DimTag { static constexpr int value = D; };
+using Dims = boost::mpl::list<DimTag<2>, DimTag<3>>;
+
+template <int D>
+SceneDescription small_bed(double slope) {
+  SceneDescription s;
+  s.dimension = D;
+  s.slope_deg = slope;
+  s.incline.length = D == 2 ? 24 : 8;
+  s.incline.width = 8;
+  s.incline.thickness = 8 * s.beads.diameter;
+  s.tracers.size_ratio = 2.0;
+  s.tracers.count = 1;
+  s.tracers.release = TracerRelease::bottom;
+  s.run.duration = 0.15;
+  s.run.sample_interval = 0.005;
+  return s;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(base_bed_and_flow_are_consistent, T, Dims) {
+  constexpr int D = T::value;
+  const SceneDescription s = small_bed<D>(25.0);
+  const RunOutput out = run_incline(s, {});
+  const auto& js = out.summary;
+  const double d = s.beads.diameter;
+  BOOST_TEST_MESSAGE("D=" << D << " " << js.dump());
+  const bool settled = js["preparation"]["settled"];
+  BOOST_TEST(settled);
+  // Base: a monolayer on the sticky plane (3D: areal compacity; 2D: line coverage).
+  const double base = js["base_areal_compacity"];
+  BOOST_TEST(base > (D == 3 ? 0.4 : 0.6));
+  BOOST_TEST(base < (D == 3 ? 0.75 : 1.0));
+  // Bulk packing fraction of a sheared bed: spheres ~0.55-0.62, disks ~0.78-0.84.
+  const double phi = js["bulk_packing_fraction"];
+  BOOST_TEST(phi > (D == 3 ? 0.5 : 0.72));
+  BOOST_TEST(phi < (D == 3 ? 0.66 : 0.86));
+  // The free surface lies near the target thickness the bead count was set for.
+  const double h_max = js["h_max"];
+  BOOST_TEST(std::abs(h_max - s.incline.thickness) < 2.5 * d);
+  const double mean_velocity = js["mean_velocity"];
+  BOOST_TEST(mean_velocity > 0.0);
+  const int particles = js["particles"], flowing = js["flowing_beads"], walls = js["wall_beads"],
+            tracer_count = js["tracer_count"];
+  BOOST_TEST(particles == flowing + walls + tracer_count);
+  // The tracer released at the bottom starts just above the base.
+  const double z0 = js["tracers"][0]["z_release"];
+  BOOST_TEST(z0 < 0.5 * s.tracers.size_ratio * d + 1.2 * d);
+  // Tables: one row per sample for the tracer; a profile reaching the surface.
+  const auto& tracers = out.tables.at(0);
+  BOOST_TEST(tracers.name == "tracers");
+  BOOST_TEST(tracers.table.rows.size() == std::size_t(std::llround(s.run.duration / s.run.sample_interval)) + 1);
+  const auto& profiles = out.tables.at(1).table;
+  BOOST_TEST(profiles.rows.back()[0] > h_max);
+}
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(no_flow_without_tilt, T, Dims) {
+  constexpr int D = T::value;
+  const double flat = run_incline(small_bed<D>(0.0), {}).summary["mean_velocity"];
+  const double tilted = run_incline(small_bed<D>(30.0), {}).summary["mean_velocity"];
+  BOOST_TEST_MESSAGE("D=" << D << " mean velocity flat " << flat << " tilted " << tilted);
+  BOOST_TEST(std::abs(flat) < 2e-3);
+  BOOST_TEST(tilted > 10 * std::abs(flat));
+}
+
+BOOST_AUTO_TEST_CASE(prepared_state_round_trips_through_lammps_data) {
+  // prepare -> LAMMPS data -> run from it: the same beads, types and box.
+  SceneDescription s = small_bed<3>(25.0);
+  s.tracers.count = 0;
+  const LammpsData data = prepare_incline(s, {});
+  const std::string path = (std::filesystem::temp_directory_path() / "granseg_prepared.data").string();
+  write_lammps_data(path, data);
+  s.initial.lammps_data = path;
+  s.initial.frozen_types = {2};
+  s.initial.tracer_types = {3};
+  s.run.duration = 0.01;
+  const auto js = run_incline(s, {}).summary;
+  std::size_t walls = 0;
+  for (const auto& a : data.atoms) walls += a.type == 2;
+  BOOST_TEST(js["particles"].get<std::size_t>() == data.atoms.size());
+  BOOST_TEST(js["wall_beads"].get<std::size_t>() == walls);
+}

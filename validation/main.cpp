@@ -1,0 +1,110 @@
+// granseg-validate: runs a validation tier and writes its report.
+//   granseg-validate --tier default|paper --out DIR [--reference-dir DIR]
+// Prints one line per claim and a final "N passed, M failed" line.
+// Exit status: 0 every claim passes, 1 a claim fails (or the report cannot be
+// written), 2 bad arguments or an unreadable or malformed reference file.
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "claims.hpp"
+#include "io/input_error.hpp"
+#include "reference.hpp"
+#include "report.hpp"
+#include "runner.hpp"
+
+using namespace granseg;
+using namespace granseg::validation;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string shell_quote(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:,+@") ==
+                        std::string::npos)
+    return s;
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+void print_claim(const ClaimResult& c) {
+  const std::string unit = c.reference->unit.empty() ? "" : " " + c.reference->unit;
+  std::string line = fmt::format("{:<7} {:<24} measured {:.6g}{} expected {:.6g}{} |dev| {:.2g} (tolerance {:.2g}) {:.3f} s",
+                                 to_string(c.status), c.id, c.measured, unit, c.expected, unit, std::abs(c.deviation),
+                                 c.allowed_deviation, c.run_seconds);
+  if (!c.note.empty()) line += " error: " + c.note;
+  std::printf("%s\n", line.c_str());
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"granseg-validate: run a validation tier, write validation.json, report.md/.html and figures"};
+  std::string tier_name, out_dir, reference_dir = GRANSEG_REFERENCE_DIR;
+  app.add_option("--tier", tier_name, "default (closed-form contact checks, seconds) or paper (paper-scale cases)")
+      ->required()
+      ->check(CLI::IsMember({"default", "paper"}));
+  app.add_option("--out", out_dir, "results folder (created if missing)")->required();
+  app.add_option("--reference-dir", reference_dir, "folder of the reference TOML files")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  std::string rerun;
+  for (int i = 0; i < argc; ++i) rerun += (i ? " " : "") + shell_quote(argv[i]);
+  const Tier tier = tier_name == "paper" ? Tier::paper : Tier::default_tier;
+  const std::vector<Claim> tier_claims = claims(tier);
+
+  // The paper tier writes beside the default one, not over it.
+  const std::string tier_out = tier == Tier::paper ? (fs::path(out_dir) / "paper").string() : out_dir;
+
+  ReferenceSet refs;
+  std::string reference_path;
+  try {
+    if (!reference_file(tier).empty()) {
+      reference_path = (fs::path(reference_dir) / reference_file(tier)).string();
+      refs = load_references(reference_path);
+      for (const Claim& c : tier_claims) require(refs, c.reference_id, reference_path);
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "granseg-validate: %s\n", e.what());
+    return 2;
+  }
+
+  std::printf("granseg-validate: %s tier, %zu claims, reference %s\n", to_string(tier), tier_claims.size(),
+              reference_path.empty() ? "none" : reference_path.c_str());
+  if (tier_claims.empty())
+    std::printf("the %s tier has no cases yet: no paper-scale case exists, nothing is claimed or passed\n",
+                to_string(tier));
+  std::fflush(stdout);
+
+  TierResult result;
+  try {
+    result = run_claims(tier, tier_claims, refs, reference_path, print_claim);
+    const ReportOutcome fig = write_report(result, {tier_out, GRANSEG_REPORT_DIR "/restitution.gp", rerun});
+    if (!fig.figure_drawn && !tier_claims.empty()) std::printf("figure not drawn: %s\n", fig.figure_note.c_str());
+    std::printf("report: %s/report.md (%.2f s)\n", tier_out.c_str(), result.run_seconds);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "granseg-validate: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "granseg-validate: %s\n", e.what());
+    return 1;
+  }
+
+  std::string summary = fmt::format("{} passed, {} failed", result.count(Status::pass), result.count(Status::fail));
+  if (const int n = result.count(Status::not_run)) summary += fmt::format(", {} not-run", n);
+  std::printf("%s\n", summary.c_str());
+  return result.count(Status::fail) > 0 ? 1 : 0;
+}

@@ -1,0 +1,376 @@
+#include "report.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "granseg/build_info.hpp"
+#include "io/results_files.hpp"
+
+extern char** environ;
+
+namespace granseg::validation {
+namespace fs = std::filesystem;
+namespace {
+
+std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : "nan"; }
+nlohmann::json json_num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return stamp;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("error while writing " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+std::string tolerance_text(const ClaimResult& c) {
+  const Reference& ref = *c.reference;
+  if (ref.tolerance_type == ToleranceType::relative)
+    return fmt::format("{} relative (±{} {})", num(ref.tolerance), num(c.allowed_deviation), ref.unit);
+  return ref.unit.empty() ? fmt::format("±{}", num(ref.tolerance)) : fmt::format("±{} {}", num(ref.tolerance), ref.unit);
+}
+
+// ---- the restitution figure ----------------------------------------------
+
+Table restitution_table(const TierResult& r) {
+  struct Row { double measured[2] = {NAN, NAN}, deviation[2] = {NAN, NAN}, tolerance = NAN; };
+  std::map<double, Row> rows;
+  for (const auto& c : r.claims) {
+    if (c.figure != "restitution" || !c.details.contains("input_e")) continue;
+    const int dim = c.details.at("dimension").get<int>();
+    Row& row = rows[c.details.at("input_e").get<double>()];
+    row.measured[dim - 2] = c.measured;
+    row.deviation[dim - 2] = c.deviation;
+    row.tolerance = c.allowed_deviation;
+  }
+  Table t;
+  t.columns = {"input_e", "measured_2d", "measured_3d", "deviation_2d", "deviation_3d", "tolerance"};
+  for (const auto& [e, row] : rows)
+    t.rows.push_back({e, row.measured[0], row.measured[1], row.deviation[0], row.deviation[1], row.tolerance});
+  return t;
+}
+
+// Runs gnuplot on the template without a shell; its output goes to a log.
+ReportOutcome draw_figure(const std::string& csv, const std::string& out_dir, const std::string& templ) {
+  const std::string stem = out_dir + "/restitution";
+  const std::string partial = stem + ".partial";
+  const std::string log = stem + ".gnuplot.log";
+  for (const char* ext : {".png", ".svg"}) fs::remove(stem + ext);  // never leave a stale figure behind
+  if (!fs::exists(templ)) return {false, false, "the gnuplot template " + templ + " is missing"};
+  if (csv.find('\'') != std::string::npos || partial.find('\'') != std::string::npos)
+    return {false, false, "the output path contains a single quote, which gnuplot's -e strings cannot hold"};
+
+  const std::string vars = fmt::format("datafile='{}'; outbase='{}'", csv, partial);
+  std::vector<std::string> args = {"gnuplot", "-e", vars, templ};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = 0;
+  const int err = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (err != 0) {
+    fs::remove(log);
+    if (err == ENOENT) return {false, false, "gnuplot is not installed (not found on PATH): the figure was not regenerated"};
+    return {false, false, fmt::format("could not start gnuplot: {}", std::strerror(err))};
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(partial + ".png") &&
+                  fs::exists(partial + ".svg");
+  if (!ok) {
+    for (const char* ext : {".png", ".svg"}) fs::remove(partial + ext);
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+      return {false, false, "gnuplot is not installed (not found on PATH): the figure was not regenerated"};
+    return {false, false, "gnuplot failed; its messages are in " + log};
+  }
+  for (const char* ext : {".png", ".svg"}) fs::rename(partial + ext, stem + ext);
+  fs::remove(log);
+  return {false, true, ""};
+}
+
+// ---- documents -------------------------------------------------------------
+
+nlohmann::json to_json(const TierResult& r, const ReportOutcome& fig, const ReportOptions& opt) {
+  nlohmann::json claims = nlohmann::json::array();
+  for (const auto& c : r.claims) {
+    const Reference& ref = *c.reference;
+    nlohmann::json j = {{"id", c.id},
+                        {"description", c.description},
+                        {"reference_id", ref.id},
+                        {"quantity", ref.quantity},
+                        {"unit", ref.unit},
+                        {"source", ref.source},
+                        {"kind", to_string(ref.kind)},
+                        {"expected", json_num(c.expected)},
+                        {"measured", json_num(c.measured)},
+                        {"deviation", json_num(c.deviation)},
+                        {"tolerance", json_num(c.allowed_deviation)},
+                        {"tolerance_spec",
+                         {{"value", ref.tolerance}, {"type", to_string(ref.tolerance_type)}, {"reason", ref.tolerance_reason}}},
+                        {"status", to_string(c.status)},
+                        {"run_seconds", c.run_seconds},
+                        {"details", c.details}};
+    if (ref.kind == ReferenceKind::stated) {
+      j["section"] = ref.section;
+      j["quote"] = ref.quote;
+    } else {
+      j["derivation"] = ref.derivation;
+    }
+    if (!c.note.empty()) j["note"] = c.note;
+    claims.push_back(std::move(j));
+  }
+  nlohmann::json figure = {{"file", fig.figure_drawn ? "restitution.png" : ""},
+                           {"data", fig.data_written ? "restitution.csv" : ""},
+                           {"drawn", fig.figure_drawn}};
+  if (!fig.figure_note.empty()) figure["note"] = fig.figure_note;
+  nlohmann::json doc = {{"tier", to_string(r.tier)},
+                        {"generated_at", utc_now()},
+                        {"git_revision", build_info::git_revision},
+                        {"compiler", build_info::compiler},
+                        {"build_type", build_info::build_type},
+                        {"reference_file", r.reference_path},
+                        {"rerun", opt.rerun_command},
+                        {"run_seconds", r.run_seconds},
+                        {"summary",
+                         {{"passed", r.count(Status::pass)},
+                          {"failed", r.count(Status::fail)},
+                          {"not_run", r.count(Status::not_run)}}},
+                        {"figure", figure},
+                        {"claims", claims}};
+  if (r.claims.empty()) doc["note"] = fmt::format("the {} tier has no cases yet", to_string(r.tier));
+  return doc;
+}
+
+// The references the claims used, in first-use order.
+std::vector<const Reference*> used_references(const TierResult& r) {
+  std::vector<const Reference*> out;
+  for (const auto& c : r.claims)
+    if (std::find(out.begin(), out.end(), c.reference) == out.end()) out.push_back(c.reference);
+  return out;
+}
+
+std::string summary_line(const TierResult& r) {
+  std::string s = fmt::format("{} passed, {} failed", r.count(Status::pass), r.count(Status::fail));
+  if (int n = r.count(Status::not_run)) s += fmt::format(", {} not-run", n);
+  return s;
+}
+
+std::string md_cell(std::string s) {
+  std::string out;
+  for (char ch : s) {
+    if (ch == '|') out += "\\|";
+    else if (ch == '\n') out += ' ';
+    else out += ch;
+  }
+  return out;
+}
+
+std::string markdown(const TierResult& r, const ReportOutcome& fig, const ReportOptions& opt) {
+  std::ostringstream md;
+  md << "# granseg validation: " << to_string(r.tier) << " tier\n\n";
+  md << fmt::format("Generated {} by granseg {} ({}, {}). Reference file: `{}`.\n\n", utc_now(), build_info::git_revision,
+                    build_info::compiler, build_info::build_type, r.reference_path.empty() ? "none" : r.reference_path);
+  md << "**" << summary_line(r) << "** in " << fmt::format("{:.2f}", r.run_seconds) << " s.\n\n";
+  if (r.claims.empty()) {
+    md << fmt::format("The {} tier has no cases yet: nothing is claimed, so nothing passes.\n\n", to_string(r.tier));
+  } else {
+    md << "| claim | status | expected | measured | deviation | tolerance | kind | reference | s |\n";
+    md << "|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& c : r.claims) {
+      md << fmt::format("| `{}` {} | **{}** | {} | {} | {} | {} | {} | [{}](#{}) | {:.3f} |\n", c.id, md_cell(c.description),
+                        to_string(c.status), num(c.expected), num(c.measured), num(c.deviation),
+                        md_cell(tolerance_text(c)), to_string(c.reference->kind), c.reference->id, c.reference->id,
+                        c.run_seconds);
+      if (!c.note.empty()) md << fmt::format("| | error: {} | | | | | | | |\n", md_cell(c.note));
+    }
+    md << "\nExpected: the closed form for the claim's inputs (analytic) or the printed number (stated). "
+          "Deviation: measured - expected. Where a claim runs several start phases (run.seed 1..8: where in a "
+          "time step the contact begins), the measured value is the one furthest from the expected; all of them "
+          "are in validation.json.\n\n";
+  }
+  md << "## Figure\n\n";
+  if (fig.figure_drawn)
+    md << "![measured restitution against input e](restitution.png)\n\n"
+          "Measured restitution against input e, 2D and 3D, with the identity line (top) and the deviation with "
+          "the tolerance band (bottom). Data: `restitution.csv`; also `restitution.svg`.\n\n";
+  else
+    md << "Not drawn: " << fig.figure_note << "." << (fig.data_written ? " The data are in `restitution.csv`." : "")
+       << "\n\n";
+  if (!r.claims.empty()) {
+    md << "## References\n\n";
+    for (const Reference* ref : used_references(r)) {
+      md << fmt::format("### {}\n\n", ref->id);
+      md << fmt::format("- Quantity: {}{}\n", ref->quantity, ref->unit.empty() ? "" : " [" + ref->unit + "]");
+      md << fmt::format("- Kind: {}\n- Source: {}\n", to_string(ref->kind), ref->source);
+      if (ref->kind == ReferenceKind::analytic) md << fmt::format("- Derivation: {}\n", ref->derivation);
+      else {
+        md << fmt::format("- Stated value: {} {} (section \"{}\")\n", num(*ref->value), ref->unit, ref->section);
+        md << fmt::format("- Quote: \"{}\"\n", ref->quote);
+        if (!ref->inputs_quote.empty()) md << fmt::format("- Inputs: {}\n", ref->inputs_quote);
+      }
+      md << fmt::format("- Tolerance: {} {}. {}\n\n", num(ref->tolerance), to_string(ref->tolerance_type),
+                        ref->tolerance_reason);
+    }
+  }
+  md << "## How to rerun\n\n";
+  md << "```\n" << opt.rerun_command << "\n```\n\n";
+  md << "or `make validate` (default tier) / `make validate-paper` (paper tier) from the source tree. "
+        "`--reference-dir DIR` reads the reference TOML files from another folder. Exit status: 0 all claims "
+        "pass, 1 a claim fails, 2 bad arguments or an unreadable or malformed reference file.\n";
+  return md.str();
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (unsigned char)bytes[i] << 16 | (unsigned char)bytes[i + 1] << 8 | (unsigned char)bytes[i + 2];
+    out += {abc[v >> 18 & 63], abc[v >> 12 & 63], abc[v >> 6 & 63], abc[v & 63]};
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = (unsigned char)bytes[i] << 16;
+    out += {abc[v >> 18 & 63], abc[v >> 12 & 63], '=', '='};
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = (unsigned char)bytes[i] << 16 | (unsigned char)bytes[i + 1] << 8;
+    out += {abc[v >> 18 & 63], abc[v >> 12 & 63], abc[v >> 6 & 63], '='};
+  }
+  return out;
+}
+
+std::string html(const TierResult& r, const ReportOutcome& fig, const ReportOptions& opt) {
+  auto e = html_escape;
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>granseg validation: "
+    << to_string(r.tier) << " tier</title>\n"
+    << "<style>body{font-family:sans-serif;max-width:80em;margin:2em auto;padding:0 1em}"
+       "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:.25em .5em;vertical-align:top}"
+       "th{background:#eee}.pass{color:#161;font-weight:bold}.fail{color:#b11;font-weight:bold}"
+       ".not-run{color:#666;font-weight:bold}code,pre{background:#f4f4f4}</style></head><body>\n";
+  h << "<h1>granseg validation: " << to_string(r.tier) << " tier</h1>\n";
+  h << "<p>" << e(fmt::format("Generated {} by granseg {} ({}, {}). Reference file: ", utc_now(), build_info::git_revision,
+                              build_info::compiler, build_info::build_type))
+    << "<code>" << e(r.reference_path.empty() ? "none" : r.reference_path) << "</code>.</p>\n";
+  h << "<p><strong>" << summary_line(r) << "</strong> in " << fmt::format("{:.2f}", r.run_seconds) << " s.</p>\n";
+  if (r.claims.empty()) {
+    h << "<p>" << fmt::format("The {} tier has no cases yet: nothing is claimed, so nothing passes.", to_string(r.tier))
+      << "</p>\n";
+  } else {
+    h << "<table><tr><th>claim</th><th>status</th><th>expected</th><th>measured</th><th>deviation</th>"
+         "<th>tolerance</th><th>kind</th><th>reference</th><th>s</th></tr>\n";
+    for (const auto& c : r.claims) {
+      h << "<tr><td><code>" << e(c.id) << "</code><br>" << e(c.description);
+      if (!c.note.empty()) h << "<br><em>error: " << e(c.note) << "</em>";
+      h << "</td><td class=\"" << to_string(c.status) << "\">" << to_string(c.status) << "</td><td>" << num(c.expected)
+        << "</td><td>" << num(c.measured) << "</td><td>" << num(c.deviation) << "</td><td>" << e(tolerance_text(c))
+        << "</td><td>" << to_string(c.reference->kind) << "</td><td><a href=\"#" << e(c.reference->id) << "\">"
+        << e(c.reference->id) << "</a></td><td>" << fmt::format("{:.3f}", c.run_seconds) << "</td></tr>\n";
+    }
+    h << "</table>\n<p>Expected: the closed form for the claim's inputs (analytic) or the printed number (stated). "
+         "Deviation: measured - expected. Where a claim runs several start phases (run.seed 1..8), the measured "
+         "value is the one furthest from the expected; all of them are in validation.json.</p>\n";
+  }
+  h << "<h2>Figure</h2>\n";
+  if (fig.figure_drawn) {
+    std::ifstream png(opt.out_dir + "/restitution.png", std::ios::binary);
+    std::ostringstream bytes;
+    bytes << png.rdbuf();
+    h << "<p><img alt=\"measured restitution against input e\" style=\"max-width:100%\" src=\"data:image/png;base64,"
+      << base64(bytes.str()) << "\"></p>\n<p>Measured restitution against input e, 2D and 3D, with the identity line "
+      << "(top) and the deviation with the tolerance band (bottom). Data: <code>restitution.csv</code>; also "
+      << "<a href=\"restitution.svg\">restitution.svg</a>.</p>\n";
+  } else {
+    h << "<p>Not drawn: " << e(fig.figure_note) << "."
+      << (fig.data_written ? " The data are in <code>restitution.csv</code>." : "") << "</p>\n";
+  }
+  if (!r.claims.empty()) {
+    h << "<h2>References</h2>\n";
+    for (const Reference* ref : used_references(r)) {
+      h << "<h3 id=\"" << e(ref->id) << "\">" << e(ref->id) << "</h3>\n<ul>\n";
+      h << "<li>Quantity: " << e(ref->quantity) << (ref->unit.empty() ? "" : " [" + e(ref->unit) + "]") << "</li>\n";
+      h << "<li>Kind: " << to_string(ref->kind) << "</li>\n<li>Source: " << e(ref->source) << "</li>\n";
+      if (ref->kind == ReferenceKind::analytic) h << "<li>Derivation: " << e(ref->derivation) << "</li>\n";
+      else {
+        h << "<li>Stated value: " << num(*ref->value) << " " << e(ref->unit) << " (section &ldquo;" << e(ref->section)
+          << "&rdquo;)</li>\n<li>Quote: &ldquo;" << e(ref->quote) << "&rdquo;</li>\n";
+        if (!ref->inputs_quote.empty()) h << "<li>Inputs: " << e(ref->inputs_quote) << "</li>\n";
+      }
+      h << "<li>Tolerance: " << num(ref->tolerance) << " " << to_string(ref->tolerance_type) << ". "
+        << e(ref->tolerance_reason) << "</li>\n</ul>\n";
+    }
+  }
+  h << "<h2>How to rerun</h2>\n<pre>" << e(opt.rerun_command) << "</pre>\n"
+    << "<p>or <code>make validate</code> (default tier) / <code>make validate-paper</code> (paper tier) from the "
+       "source tree. <code>--reference-dir DIR</code> reads the reference TOML files from another folder. Exit "
+       "status: 0 all claims pass, 1 a claim fails, 2 bad arguments or an unreadable or malformed reference "
+       "file.</p>\n</body></html>\n";
+  return h.str();
+}
+
+}  // namespace
+
+ReportOutcome write_report(const TierResult& result, const ReportOptions& options) {
+  fs::create_directories(options.out_dir);
+  ReportOutcome fig;
+  const Table table = restitution_table(result);
+  if (table.rows.empty()) {
+    for (const char* name : {"restitution.csv", "restitution.png", "restitution.svg"}) fs::remove(options.out_dir + "/" + name);
+    fig = {false, false, fmt::format("the {} tier has no restitution claims", to_string(result.tier))};
+  } else {
+    const std::string csv = options.out_dir + "/restitution.csv";
+    write_csv(csv, table);
+    fig = draw_figure(csv, options.out_dir, options.gnuplot_template);
+    fig.data_written = true;
+  }
+  write_text(options.out_dir + "/report.md", markdown(result, fig, options));
+  write_text(options.out_dir + "/report.html", html(result, fig, options));
+  write_json(options.out_dir + "/validation.json", to_json(result, fig, options));
+  return fig;
+}
+
+}  // namespace granseg::validation
