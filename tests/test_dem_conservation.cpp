@@ -133,3 +133,27 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(wall_beads_never_move, T, Dims) {
   for (std::size_t i = 0, n = 0; i < sys.p.size(); i += 3, ++n) moved = std::max(moved, (sys.unwrapped(i) - x0[n]).norm());
   BOOST_TEST(moved == 0.0);
 }
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(reordering_beads_changes_nothing, T, Dims) {
+  constexpr int D = T::value;
+  // Morton reordering at every list build renumbers beads and pairs; matched
+  // by id, the trajectories must equal those of the unsorted run (the order
+  // of force sums changes, so agreement is to round-off).
+  auto a = periodic_gas<D>(13, 0.01);
+  auto b = periodic_gas<D>(13, 0.01);
+  b.sort_every_builds = 1;
+  for (int k = 0; k < 3000; ++k) a.step(), b.step();
+  BOOST_TEST(b.reorders > 10);
+  std::vector<std::size_t> index_of(a.p.size() + 1);
+  for (std::size_t i = 0; i < b.p.size(); ++i) index_of[b.p.id[i]] = i;
+  bool permuted = false;
+  double worst = 0;
+  for (std::size_t i = 0; i < a.p.size(); ++i) {
+    const std::size_t k = index_of[a.p.id[i]];
+    permuted |= k != i;
+    worst = std::max(worst, (a.unwrapped(i) - b.unwrapped(k)).norm());
+  }
+  BOOST_TEST(permuted);
+  BOOST_TEST_MESSAGE("D=" << D << " reorders " << b.reorders << ", worst difference " << worst);
+  BOOST_TEST(worst < 1e-9);
+}

@@ -224,6 +224,7 @@ BOOST_AUTO_TEST_CASE(tracer_sinking_constant_velocity) {
   BOOST_TEST(m.h_std == 5e-4, boost::test_tools::tolerance(0.1));
   BOOST_TEST(m.z_release == z0);
   BOOST_TEST(m.migrated);
+  BOOST_TEST(m.converged);
 
   BOOST_TEST_REQUIRE(m.v_sink.has_value());
   BOOST_TEST(*m.v_sink == v, boost::test_tools::tolerance(0.02));
@@ -240,6 +241,17 @@ BOOST_AUTO_TEST_CASE(tracer_sinking_constant_velocity) {
   const double x90_d = u * 0.9 * t_arrive / d;  // 428.6 d
   BOOST_TEST(std::abs(*m.settling_time - 0.9 * t_arrive) <= dt + 1e-9);
   BOOST_TEST(std::abs(*m.settling_distance_d - x90_d) <= u * dt / d + 1e-6);
+}
+
+BOOST_AUTO_TEST_CASE(tracer_still_migrating_is_not_converged) {
+  // A run that ends while the tracer still sinks: MSER still returns a
+  // truncation, and the drift over the "steady" part flags it.
+  const double d = 0.006;
+  const Trajectory tr = make_trajectory(0.09, 0.01, -0.0105, 0.5, 0.01, 8.0, 5e-4, 0.0, 3);
+  const TracerMigration m = analyse_tracer(tr.t, tr.x, tr.z, d);
+  BOOST_TEST_MESSAGE("drift " << m.drift << " h_std " << m.h_std);
+  BOOST_TEST(!m.converged);
+  BOOST_TEST(m.drift < -0.5 * d);
 }
 
 BOOST_AUTO_TEST_CASE(tracer_sinking_noisy_throughout) {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "core/dim.hpp"
@@ -71,6 +72,17 @@ struct Particles {
       ++k;
     }
     resize(k);
+  }
+
+  // Reorders the beads: bead k becomes the former bead order[k].
+  void permute(const std::vector<std::uint32_t>& order) {
+    auto apply = [&](auto& a) {
+      std::remove_reference_t<decltype(a)> b(a.size());
+      for (std::size_t k = 0; k < order.size(); ++k) b[k] = a[order[k]];
+      a.swap(b);
+    };
+    apply(x); apply(v); apply(f); apply(w); apply(torque); apply(radius); apply(mass);
+    apply(inv_mass); apply(inv_inertia); apply(id); apply(type); apply(image);
   }
 
   void resize(std::size_t n) {

@@ -23,6 +23,8 @@
 // corrected; momentum is conserved exactly since it is applied to both beads.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -39,11 +41,13 @@ namespace granseg {
 struct NormalState {
   double overlap = 0.0;  // > 0 while in contact (last step's overlap)
   double fn = 0.0;       // last step's normal force magnitude
+  void swap_beads() {}   // symmetric in i and j
 };
 
 template <int D>
 struct FrictionState : NormalState {
-  typename Dim<D>::Vec zeta = Dim<D>::Vec::Zero();  // tangential displacement
+  typename Dim<D>::Vec zeta = Dim<D>::Vec::Zero();  // tangential displacement of i relative to j
+  void swap_beads() { zeta = -zeta; }
 };
 
 template <int D, class Normal, bool Friction>
@@ -64,6 +68,12 @@ class DemSystem {
   Vec gravity = Vec::Zero();
   // The incline's sticky plane: a flowing bead touching z = 0 freezes.
   bool sticky_plane = false;
+
+  // Beads are reordered along a Morton curve every this many list builds, so
+  // that neighbours in space are neighbours in memory (0: never). Whoever
+  // follows beads by index re-finds them by id when `reorders` changes.
+  std::size_t sort_every_builds = 0;
+  std::uint64_t reorders = 0;
 
   PairList<D, State> pairs;
   std::uint64_t steps = 0;
@@ -157,69 +167,119 @@ class DemSystem {
 
   void rebuild() {
     wrap();
+    if (sort_every_builds && pairs.builds % sort_every_builds == 0) reorder();
     pairs.build(p, box);
     x_built_ = p.x;
   }
 
+  static std::uint64_t morton(const std::array<std::uint32_t, D>& c) {
+    constexpr int bits = D == 2 ? 31 : 21;
+    std::uint64_t key = 0;
+    for (int b = 0; b < bits; ++b)
+      for (int k = 0; k < D; ++k) key |= std::uint64_t((c[k] >> b) & 1u) << (b * D + k);
+    return key;
+  }
+
+  void reorder() {
+    const std::size_t n = p.size();
+    if (n < 2) return;
+    Vec lo = p.x[0];
+    for (const auto& x : p.x) lo = lo.cwiseMin(x);
+    const double cell = 2.0 * p.radius[n / 2] + pairs.skin;
+    std::vector<std::uint64_t> key(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::array<std::uint32_t, D> c;
+      for (int k = 0; k < D; ++k) c[k] = static_cast<std::uint32_t>((p.x[i][k] - lo[k]) / cell);
+      key[i] = morton(c);
+    }
+    std::vector<std::uint32_t> order(n), new_index(n);
+    for (std::uint32_t k = 0; k < n; ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+    for (std::uint32_t k = 0; k < n; ++k) new_index[order[k]] = k;
+    p.permute(order);
+    if (vp_.size() == n) {
+      std::vector<Vec> vp(n);
+      for (std::size_t k = 0; k < n; ++k) vp[k] = vp_[order[k]];
+      vp_.swap(vp);
+    }
+    pairs.renumber(new_index);
+    ++reorders;
+  }
+
+  // Pairs are sorted by i: bead i's data is loaded once per run of its pairs
+  // and its force accumulated in registers.
   template <class Block>
   void block_forces(Block& block, bool correct_crossings) {
     const auto& shift = pairs.images.shift;
     const double h = 0.5 * dt;
     const double mu = friction;
     const double ratio = stiffness_ratio;
-    for (std::size_t m = 0, count = block.pairs.size(); m < count; ++m) {
-      const auto pr = block.pairs[m];
-      State& st = block.state[m];
-      const std::uint32_t i = pr.i, j = pr.j;
-      const Vec dx = p.x[i] - (p.x[j] + shift[pr.image]);
-      const double r2 = dx.squaredNorm();
-      const double rsum = p.radius[i] + p.radius[j];
-      const double imi = p.inv_mass[i], imj = p.inv_mass[j];
-      if (r2 >= rsum * rsum) {
-        if (st.overlap > 0.0 && correct_crossings) {  // contact ended during this step
-          const double r = std::sqrt(r2);
-          const Vec n = dx / r;
-          const double s = st.overlap / (st.overlap - (rsum - r));  // fraction of step still in contact
-          const SpringDashpot sd = normal(1.0 / (imi + imj));
-          const double fc = -sd.c * (vp_[i] - vp_[j]).dot(n);   // force at the crossing (spring is zero)
-          const double J = s * h * (st.fn + fc) - h * st.fn;      // impulse correction
+    const std::size_t count = block.pairs.size();
+    for (std::size_t m = 0; m < count;) {
+      const std::uint32_t i = block.pairs[m].i;
+      const Vec xi = p.x[i];
+      const double ri = p.radius[i], imi = p.inv_mass[i];
+      Vec fi = Vec::Zero();
+      AngVec ti = Dim<D>::ang_zero();
+      for (; m < count && block.pairs[m].i == i; ++m) {
+        const auto pr = block.pairs[m];
+        State& st = block.state[m];
+        const std::uint32_t j = pr.j;
+        const Vec dx = xi - (p.x[j] + shift[pr.image]);
+        const double r2 = dx.squaredNorm();
+        const double rsum = ri + p.radius[j];
+        if (r2 >= rsum * rsum) {
+          if (st.overlap > 0.0) {  // contact ended during this step
+            if (correct_crossings) {
+              const double imj = p.inv_mass[j];
+              const double r = std::sqrt(r2);
+              const Vec n = dx / r;
+              const double s = st.overlap / (st.overlap - (rsum - r));  // fraction of step still in contact
+              const SpringDashpot sd = normal(1.0 / (imi + imj));
+              const double fc = -sd.c * (vp_[i] - vp_[j]).dot(n);  // force at the crossing (spring is zero)
+              const double J = s * h * (st.fn + fc) - h * st.fn;     // impulse correction
+              impulses_.push_back({i, (J * imi) * n});
+              impulses_.push_back({j, (-J * imj) * n});
+            }
+            st = State{};
+          }
+          continue;
+        }
+        const double imj = p.inv_mass[j];
+        const double r = std::sqrt(r2);
+        const Vec n = dx / r;
+        const double delta = rsum - r;
+        const SpringDashpot sd = normal(1.0 / (imi + imj));
+        const Vec vrel = vp_[i] - vp_[j];
+        const double vn = vrel.dot(n);
+        const double fn = normal_force(sd, delta, vn);
+        if (st.overlap <= 0.0 && correct_crossings) {  // contact began during this step
+          const double in_contact = vn < 0.0 ? std::min(1.0, delta / (-vn * dt)) : 1.0;
+          const double J = h * (in_contact * (fn - sd.c * vn) - fn);
           impulses_.push_back({i, (J * imi) * n});
           impulses_.push_back({j, (-J * imj) * n});
         }
-        st = State{};
-        continue;
+        st.overlap = delta;
+        st.fn = fn;
+        Vec force = fn * n;
+        if constexpr (Friction) {
+          // zeta integrates the half-step (midpoint) sliding velocity, like a
+          // position in Verlet: second order. The predicted velocity would make
+          // it backward Euler, first order (4.5% error on beta at 50 steps).
+          const Vec vh = p.v[i] - p.v[j];
+          const AngVec wsum = ri * p.w[i] + p.radius[j] * p.w[j];
+          const Vec vt = vh - vh.dot(n) * n - Dim<D>::cross(wsum, n);
+          const Vec ft = tangential_force<D>(st.zeta, vt, n, ratio * sd.k, mu * std::abs(fn), dt);
+          force += ft;
+          const AngVec tq = -Dim<D>::cross(n, ft);
+          ti += ri * tq;
+          p.torque[j] += p.radius[j] * tq;
+        }
+        fi += force;
+        p.f[j] -= force;
       }
-      const double r = std::sqrt(r2);
-      const Vec n = dx / r;
-      const double delta = rsum - r;
-      const SpringDashpot sd = normal(1.0 / (imi + imj));
-      const Vec vrel = vp_[i] - vp_[j];
-      const double vn = vrel.dot(n);
-      const double fn = normal_force(sd, delta, vn);
-      if (st.overlap <= 0.0 && correct_crossings) {  // contact began during this step
-        const double in_contact = vn < 0.0 ? std::min(1.0, delta / (-vn * dt)) : 1.0;
-        const double J = h * (in_contact * (fn - sd.c * vn) - fn);
-        impulses_.push_back({i, (J * imi) * n});
-        impulses_.push_back({j, (-J * imj) * n});
-      }
-      st.overlap = delta;
-      st.fn = fn;
-      Vec force = fn * n;
-      if constexpr (Friction) {
-        // zeta integrates the half-step (midpoint) sliding velocity, like a
-        // position in Verlet: second order. The predicted velocity would make
-        // it backward Euler, first order (4.5% error on beta at 50 steps).
-        const Vec vh = p.v[i] - p.v[j];
-        const AngVec wsum = p.radius[i] * p.w[i] + p.radius[j] * p.w[j];
-        const Vec vt = vh - vh.dot(n) * n - Dim<D>::cross(wsum, n);
-        const Vec ft = tangential_force<D>(st.zeta, vt, n, ratio * sd.k, mu * std::abs(fn), dt);
-        force += ft;
-        const AngVec tq = -Dim<D>::cross(n, ft);
-        p.torque[i] += p.radius[i] * tq;
-        p.torque[j] += p.radius[j] * tq;
-      }
-      p.f[i] += force;
-      p.f[j] -= force;
+      p.f[i] += fi;
+      if constexpr (Friction) p.torque[i] += ti;
     }
   }
 

@@ -64,6 +64,32 @@ struct PairBlock {
 
   void clear() { pairs.clear(); state.clear(); }
 
+  // After beads were permuted (new index of old bead b is new_index[b]):
+  // renumbers the pairs, keeping i < j and the (i, j) order, and their state.
+  // A pair whose beads swap roles has its state seen from the other bead.
+  void renumber(const std::vector<std::uint32_t>& new_index, std::uint32_t image_count) {
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      auto& pr = pairs[k];
+      std::uint32_t a = new_index[pr.i], b = new_index[pr.j];
+      if (a > b) {
+        std::swap(a, b);
+        pr.image = image_count - 1 - pr.image;
+        state[k].swap_beads();
+      }
+      pr.i = a, pr.j = b;
+    }
+    std::vector<std::uint32_t> order(pairs.size());
+    for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
+      return pairs[x].i != pairs[y].i ? pairs[x].i < pairs[y].i : pairs[x].j < pairs[y].j;
+    });
+    std::vector<Pair> p2(pairs.size());
+    std::vector<State> s2(state.size());
+    for (std::size_t k = 0; k < order.size(); ++k) p2[k] = pairs[order[k]], s2[k] = state[order[k]];
+    pairs.swap(p2);
+    state.swap(s2);
+  }
+
   // Copies the state of pairs present in both `old` and this block.
   void carry_state_from(const PairBlock& old) {
     state.assign(pairs.size(), State{});
@@ -91,6 +117,11 @@ class PairList {
   double skin = 0.0;
   double large_radius_threshold = 0.0;  // beads above are searched separately
   std::size_t builds = 0;
+
+  void renumber(const std::vector<std::uint32_t>& new_index) {
+    small.renumber(new_index, ImageShifts<D>::count);
+    large.renumber(new_index, ImageShifts<D>::count);
+  }
 
   void clear_state() {
     for (auto* b : {&small, &large}) b->state.assign(b->pairs.size(), State{});

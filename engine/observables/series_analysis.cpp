@@ -155,6 +155,12 @@ TracerMigration analyse_tracer(std::span<const double> t, std::span<const double
   r.h = ms.mean;
   r.h_std = ms.stddev;
   r.h_samples = ms.n;
+  if (ms.n >= 3) {
+    const auto ts = t.subspan(r.transient_end_index);
+    const LinearFit trend = linear_fit(ts, z.subspan(r.transient_end_index));
+    r.drift = trend.slope * (ts.back() - ts.front());
+    r.converged = std::abs(r.drift) < std::max(r.h_std, 0.5 * bead_diameter);
+  }
   r.z_release = z[0];
   const double gap = r.h - r.z_release;
   r.migrated = std::abs(gap) >= 2.0 * bead_diameter;

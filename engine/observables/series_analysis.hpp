@@ -75,6 +75,14 @@ struct TracerMigration {
   double h = 0.0;
   double h_std = 0.0;
   std::size_t h_samples = 0;
+  // Is the part after the transient stationary? MSER only searches the first
+  // half of the series, so a tracer still migrating at the end of a run also
+  // gets an "h". drift = slope of a least-squares line through z over the
+  // steady part times its duration; converged = |drift| < max(h_std, d/2).
+  // A heuristic, not a test: a run whose tracer is not converged needs to be
+  // longer before its h means anything.
+  double drift = 0.0;
+  bool converged = false;
   // Release and whether the tracer travelled at all: a tracer released at
   // its equilibrium depth has no meaningful sinking velocity or settling
   // distance. migrated = |h - z_release| >= 2 * bead_diameter.

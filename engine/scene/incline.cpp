@@ -42,6 +42,7 @@ class Incline {
 
   Incline(const SceneDescription& s, const RunHooks& hooks) : s_(s), hooks_(hooks), rng_(s.run.seed) {
     configure_contact(sys_, s);
+    sys_.sort_every_builds = 20;
     d_ = s.beads.diameter;
   }
 
@@ -369,12 +370,23 @@ RunOutput Incline<Sys>::flow() {
     }
     flowing += p.type[i] == BeadType::flowing;
   }
-  // Bead indices stay fixed during the flow (freezing and wrapping keep them),
-  // so tracers are followed by index and reported by id.
+  // Tracers are followed by index, re-found by id when the engine reorders beads.
+  std::vector<std::int64_t> tracer_ids;
+  for (std::size_t i : tracers) tracer_ids.push_back(p.id[i]);
+  std::uint64_t seen_order = sys_.reorders;
+  auto refresh_tracers = [&] {
+    if (sys_.reorders == seen_order) return;
+    seen_order = sys_.reorders;
+    for (std::size_t i = 0, k = 0; i < p.size() && k < tracers.size(); ++i)
+      if (p.type[i] == BeadType::tracer)
+        for (std::size_t t = 0; t < tracer_ids.size(); ++t)
+          if (p.id[i] == tracer_ids[t]) tracers[t] = i, ++k;
+  };
   FlowSamples<D> fs;
   fs.tracer_xyz.resize(tracers.size());
 
   auto sample = [&] {
+    refresh_tracers();
     fs.t.push_back(sys_.time);
     for (std::size_t k = 0; k < tracers.size(); ++k) {
       const Vec u = sys_.unwrapped(tracers[k]);
@@ -423,6 +435,7 @@ RunOutput Incline<Sys>::flow() {
       last_report = Clock::now();
       const double rate = n / seconds_since(t0);
       std::string detail;
+      refresh_tracers();
       if (!tracers.empty()) detail = "tracer z = " + std::to_string(sys_.p.x[tracers[0]][D - 1]) + " m";
       hooks_.progress({"flow", sys_.time, s_.run.duration, rate, double(total - n) / rate, detail});
     }
@@ -472,12 +485,13 @@ RunOutput Incline<Sys>::flow() {
       x[m] = fs.tracer_xyz[k][m][0];
       z[m] = fs.tracer_xyz[k][m][2];
       const auto& q = fs.tracer_xyz[k][m];
-      if constexpr (D == 3) tracer_table.rows.push_back({fs.t[m], double(p.id[tracers[k]]), q[0], q[1], q[2]});
-      else tracer_table.rows.push_back({fs.t[m], double(p.id[tracers[k]]), q[0], q[2]});
+      if constexpr (D == 3) tracer_table.rows.push_back({fs.t[m], double(tracer_ids[k]), q[0], q[1], q[2]});
+      else tracer_table.rows.push_back({fs.t[m], double(tracer_ids[k]), q[0], q[2]});
     }
     const TracerMigration mig = analyse_tracer(fs.t, x, z, d_);
     depths.push_back(mig.h);
-    jt.push_back({{"id", p.id[tracers[k]]},
+    refresh_tracers();
+    jt.push_back({{"id", tracer_ids[k]},
                   {"diameter", 2 * p.radius[tracers[k]]},
                   {"size_ratio", 2 * p.radius[tracers[k]] / d_},
                   {"z_release", num(mig.z_release)},
@@ -485,6 +499,8 @@ RunOutput Incline<Sys>::flow() {
                   {"h_std", num(mig.h_std)},
                   {"h_over_h_max", num(mig.h / surface.h_max)},
                   {"h_samples", mig.h_samples},
+                  {"drift", num(mig.drift)},
+                  {"converged", mig.converged},
                   {"transient_end_time", num(mig.transient_end_time)},
                   {"migrated", mig.migrated},
                   {"v_sink", opt(mig.v_sink)},
