@@ -217,8 +217,12 @@ class DemSystem {
     const std::size_t count = block.pairs.size();
     for (std::size_t m = 0; m < count;) {
       const std::uint32_t i = block.pairs[m].i;
-      const Vec xi = p.x[i];
+      // p.v is not written in this loop (impulses are deferred), so i's
+      // velocities can be held for the whole run.
+      const Vec xi = p.x[i], vpi = vp_[i];
       const double ri = p.radius[i], imi = p.inv_mass[i];
+      [[maybe_unused]] const Vec vhi = p.v[i];
+      [[maybe_unused]] const AngVec wri = ri * p.w[i];
       Vec fi = Vec::Zero();
       AngVec ti = Dim<D>::ang_zero();
       for (; m < count && block.pairs[m].i == i; ++m) {
@@ -233,10 +237,10 @@ class DemSystem {
             if (correct_crossings) {
               const double imj = p.inv_mass[j];
               const double r = std::sqrt(r2);
-              const Vec n = dx / r;
+              const Vec n = dx * (1.0 / r);
               const double s = st.overlap / (st.overlap - (rsum - r));  // fraction of step still in contact
               const SpringDashpot sd = normal(1.0 / (imi + imj));
-              const double fc = -sd.c * (vp_[i] - vp_[j]).dot(n);  // force at the crossing (spring is zero)
+              const double fc = -sd.c * (vpi - vp_[j]).dot(n);  // force at the crossing (spring is zero)
               const double J = s * h * (st.fn + fc) - h * st.fn;     // impulse correction
               impulses_.push_back({i, (J * imi) * n});
               impulses_.push_back({j, (-J * imj) * n});
@@ -247,10 +251,10 @@ class DemSystem {
         }
         const double imj = p.inv_mass[j];
         const double r = std::sqrt(r2);
-        const Vec n = dx / r;
+        const Vec n = dx * (1.0 / r);
         const double delta = rsum - r;
         const SpringDashpot sd = normal(1.0 / (imi + imj));
-        const Vec vrel = vp_[i] - vp_[j];
+        const Vec vrel = vpi - vp_[j];
         const double vn = vrel.dot(n);
         const double fn = normal_force(sd, delta, vn);
         if (st.overlap <= 0.0 && correct_crossings) {  // contact began during this step
@@ -266,8 +270,8 @@ class DemSystem {
           // zeta integrates the half-step (midpoint) sliding velocity, like a
           // position in Verlet: second order. The predicted velocity would make
           // it backward Euler, first order (4.5% error on beta at 50 steps).
-          const Vec vh = p.v[i] - p.v[j];
-          const AngVec wsum = ri * p.w[i] + p.radius[j] * p.w[j];
+          const Vec vh = vhi - p.v[j];
+          const AngVec wsum = wri + p.radius[j] * p.w[j];
           const Vec vt = vh - vh.dot(n) * n - Dim<D>::cross(wsum, n);
           const Vec ft = tangential_force<D>(st.zeta, vt, n, ratio * sd.k, mu * std::abs(fn), dt);
           force += ft;
