@@ -2,8 +2,9 @@
 // method"): restitution exactly e and contact time exactly t_c for any pair of
 // masses, measured on single collisions. 2D and 3D run the same bodies.
 #define BOOST_TEST_MODULE binary_collision
-#include <boost/mpl/list.hpp>
 #include <boost/test/unit_test.hpp>
+
+#include "dims.hpp"
 #include <cmath>
 
 #include "scene/binary_collision.hpp"
@@ -11,9 +12,6 @@
 using namespace granseg;
 
 namespace {
-template <int D>
-struct DimTag { static constexpr int value = D; };
-using Dims = boost::mpl::list<DimTag<2>, DimTag<3>>;
 
 template <class T>
 SceneDescription collision_scene() {

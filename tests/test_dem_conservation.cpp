@@ -2,8 +2,9 @@
 // momentum across periodic images, contact history across neighbour-list
 // rebuilds and periodic wrapping, and the wall bead's infinite mass.
 #define BOOST_TEST_MODULE dem_conservation
-#include <boost/mpl/list.hpp>
 #include <boost/test/unit_test.hpp>
+
+#include "dims.hpp"
 #include <random>
 
 #include "dem/dem_system.hpp"
@@ -12,9 +13,6 @@
 using namespace granseg;
 
 namespace {
-template <int D>
-struct DimTag { static constexpr int value = D; };
-using Dims = boost::mpl::list<DimTag<2>, DimTag<3>>;
 
 template <int D>
 using System = DemSystem<D, ConstantCollisionTime, true>;

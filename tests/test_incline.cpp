@@ -2,8 +2,9 @@
 // makes it, the bed flows downslope only when tilted, and the observables
 // come out consistent with each other.
 #define BOOST_TEST_MODULE incline
-#include <boost/mpl/list.hpp>
 #include <boost/test/unit_test.hpp>
+
+#include "dims.hpp"
 #include <cmath>
 #include <filesystem>
 
@@ -15,9 +16,6 @@
 using namespace granseg;
 
 namespace {
-template <int D>
-struct DimTag { static constexpr int value = D; };
-using Dims = boost::mpl::list<DimTag<2>, DimTag<3>>;
 
 template <int D>
 SceneDescription small_bed(double slope) {

@@ -16,6 +16,8 @@
 #include <unordered_map>
 
 #include <fmt/format.h>
+
+#include "io/atomic_file.hpp"
 #include <fmt/ranges.h>
 
 #include "io/input_error.hpp"
@@ -211,33 +213,24 @@ LammpsData read_lammps_data(const std::string& path) {
 }
 
 void write_lammps_data(const std::string& path, const LammpsData& data) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* out = std::fopen(tmp.c_str(), "w");
-  if (!out) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(errno)));
-
-  std::string title = data.title.empty() ? "LAMMPS data file written by granseg" : data.title;
-  std::replace(title.begin(), title.end(), '\n', ' ');  // the title is one line
-  fmt::print(out, "{}\n\n{} atoms\n{} atom types\n\n", title, data.atoms.size(), data.atom_types);
-  static constexpr std::array<std::string_view, 3> axes = {"x", "y", "z"};
-  for (std::size_t d = 0; d < 3; ++d)
-    fmt::print(out, "{:.17g} {:.17g} {}lo {}hi\n", data.lo[d], data.hi[d], axes[d], axes[d]);
-  fmt::print(out, "\nAtoms # sphere\n\n");
-  for (const auto& a : data.atoms)
-    fmt::print(out, "{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {} {} {}\n", a.id, a.type, a.diameter, a.density,
-               a.x[0], a.x[1], a.x[2], a.image[0], a.image[1], a.image[2]);
-  if (data.has_velocities) {
-    fmt::print(out, "\nVelocities\n\n");
+  write_atomically(path, [&](std::FILE* out) {
+    std::string title = data.title.empty() ? "LAMMPS data file written by granseg" : data.title;
+    std::replace(title.begin(), title.end(), '\n', ' ');  // the title is one line
+    fmt::print(out, "{}\n\n{} atoms\n{} atom types\n\n", title, data.atoms.size(), data.atom_types);
+    static constexpr std::array<std::string_view, 3> axes = {"x", "y", "z"};
+    for (std::size_t d = 0; d < 3; ++d)
+      fmt::print(out, "{:.17g} {:.17g} {}lo {}hi\n", data.lo[d], data.hi[d], axes[d], axes[d]);
+    fmt::print(out, "\nAtoms # sphere\n\n");
     for (const auto& a : data.atoms)
-      fmt::print(out, "{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", a.id, a.v[0], a.v[1], a.v[2],
-                 a.omega[0], a.omega[1], a.omega[2]);
-  }
-
-  const bool written = std::ferror(out) == 0;
-  if (std::fclose(out) != 0 || !written) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(errno)));
-  }
-  std::filesystem::rename(tmp, path);
+      fmt::print(out, "{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {} {} {}\n", a.id, a.type, a.diameter, a.density,
+                 a.x[0], a.x[1], a.x[2], a.image[0], a.image[1], a.image[2]);
+    if (data.has_velocities) {
+      fmt::print(out, "\nVelocities\n\n");
+      for (const auto& a : data.atoms)
+        fmt::print(out, "{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", a.id, a.v[0], a.v[1], a.v[2],
+                   a.omega[0], a.omega[1], a.omega[2]);
+    }
+  });
 }
 
 }  // namespace granseg

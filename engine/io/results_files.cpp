@@ -1,49 +1,29 @@
 #include "io/results_files.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "io/atomic_file.hpp"
+
 namespace granseg {
-namespace {
-
-template <class WriteBody>
-void write_atomically(const std::string& path, WriteBody&& body) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-    body(out);
-    out.flush();
-    if (!out) throw std::runtime_error("error while writing " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
-}
-
-}  // namespace
 
 void write_csv(const std::string& path, const Table& table) {
-  write_atomically(path, [&](std::ofstream& out) {
-    for (std::size_t c = 0; c < table.columns.size(); ++c) out << (c ? "," : "") << table.columns[c];
-    out << '\n';
+  write_atomically(path, [&](std::FILE* out) {
+    for (std::size_t c = 0; c < table.columns.size(); ++c) fmt::print(out, "{}{}", c ? "," : "", table.columns[c]);
+    fmt::print(out, "\n");
     for (const auto& row : table.rows) {
-      std::string line;
       for (std::size_t c = 0; c < row.size(); ++c) {
-        if (c) line += ',';
-        if (std::isfinite(row[c])) line += fmt::format("{:.10g}", row[c]);
-        else line += "nan";
+        if (std::isfinite(row[c])) fmt::print(out, "{}{:.10g}", c ? "," : "", row[c]);
+        else fmt::print(out, "{}nan", c ? "," : "");
       }
-      out << line << '\n';
+      fmt::print(out, "\n");
     }
   });
 }
 
 void write_json(const std::string& path, const nlohmann::json& doc) {
-  write_atomically(path, [&](std::ofstream& out) { out << doc.dump(2) << '\n'; });
+  write_atomically(path, [&](std::FILE* out) { fmt::print(out, "{}\n", doc.dump(2)); });
 }
 
 }  // namespace granseg

@@ -10,23 +10,10 @@
 
 #include <fmt/format.h>
 
+#include "io/atomic_file.hpp"
+
 namespace granseg {
 namespace {
-
-// Writes through path.tmp and renames it over path, so ParaView (or a
-// restarted run) never reads half a file.
-void write_atomically(const std::string& path, const std::function<void(std::FILE*)>& write) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* out = std::fopen(tmp.c_str(), "w");
-  if (!out) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(errno)));
-  write(out);
-  const bool written = std::ferror(out) == 0;
-  if (std::fclose(out) != 0 || !written) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(errno)));
-  }
-  std::filesystem::rename(tmp, path);
-}
 
 std::string xml_escape(std::string_view text) {
   std::string out;
