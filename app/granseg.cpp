@@ -1,10 +1,14 @@
 // granseg command line: run a scene, prepare an initial state, benchmark.
-//   granseg run SCENE.toml --out DIR [--set key=value ...] [--overwrite]
+//   granseg run SCENE.toml --out DIR [--set key=value ...] [--overwrite] [--resume]
 //   granseg prepare SCENE.toml --data FILE.data [--set key=value ...]
 //   granseg bench incline3d-thin [--out DIR] [--steps N]
 //   granseg keys
-// Exit status: 0 success, 2 bad input (the message names file, key, range),
-// 1 any other failure. A failed run leaves no results directory behind.
+// Exit status: 0 success, 2 bad input (the message names file, key, range;
+// also a checkpoint that cannot be resumed), 3 stopped by the testing option
+// --stop-after-steps, 1 any other failure. A failed run leaves no results
+// directory behind, except DIR.partial when it holds a checkpoint (to be
+// continued with --resume).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -18,6 +22,7 @@
 #include <fmt/format.h>
 
 #include "granseg/build_info.hpp"
+#include "io/checkpoint.hpp"
 #include "io/input_error.hpp"
 #include "io/lammps_data.hpp"
 #include "io/results_files.hpp"
@@ -58,37 +63,83 @@ nlohmann::json provenance(const SceneDescription& scene) {
           {"scene", resolved_scene_json(scene)}};
 }
 
-// Results go to DIR.partial and are renamed to DIR only once complete.
+// Results go to DIR.partial and are renamed to DIR only once complete. A
+// DIR.partial left by an interrupted run is continued with --resume (when it
+// holds a checkpoint), discarded with --overwrite, and otherwise refused.
 class ResultsDir {
  public:
-  ResultsDir(const std::string& dir, bool overwrite) : final_(dir), partial_(dir + ".partial") {
+  ResultsDir(const std::string& dir, bool overwrite, bool resume)
+      : final_(dir), partial_(dir + ".partial"), checkpoint_((fs::path(partial_) / "checkpoint.bin").string()) {
     if (fs::exists(final_) && !overwrite)
-      throw InputError("--out", "", "results directory '" + dir + "' exists; use --overwrite to replace it");
-    fs::remove_all(partial_);
+      throw InputError("--out", "",
+                       "results directory '" + dir + "' exists" + (resume ? " (that run finished)" : "") +
+                           "; use --overwrite to replace it");
+    if (fs::exists(partial_)) {
+      if (resume && fs::exists(checkpoint_)) {
+        resuming_ = true;
+        return;
+      }
+      if (resume) {
+        std::cerr << "granseg: " << partial_ << " holds no checkpoint (the run stopped before its flow began): "
+                  << "starting over\n";
+      } else if (!overwrite) {
+        throw InputError("--out", "",
+                         "'" + partial_ + "' holds an interrupted run" +
+                             (fs::exists(checkpoint_) ? " with a checkpoint" : "") +
+                             "; continue it with --resume, or discard it with --overwrite");
+      }
+      fs::remove_all(partial_);
+    }
     fs::create_directories(partial_);
   }
   ~ResultsDir() {
-    if (!committed_) {
-      std::error_code ec;
-      fs::remove_all(partial_, ec);
+    if (committed_) return;
+    std::error_code ec;
+    if (fs::exists(checkpoint_, ec)) {
+      std::cerr << "granseg: " << partial_ << " is kept: it holds a checkpoint; continue the run with --resume\n";
+      return;
     }
+    fs::remove_all(partial_, ec);
   }
+  bool resuming() const { return resuming_; }
+  const std::string& checkpoint_path() const { return checkpoint_; }
   std::string path(const std::string& name) const { return (fs::path(partial_) / name).string(); }
   void commit() {
+    fs::remove(checkpoint_);  // the results are complete: nothing left to resume
+    fs::remove(checkpoint_ + ".tmp");
     fs::remove_all(final_);
     fs::rename(partial_, final_);
     committed_ = true;
   }
 
  private:
-  std::string final_, partial_;
+  std::string final_, partial_, checkpoint_;
+  bool resuming_ = false;
   bool committed_ = false;
 };
 
+// Thrown by the hooks of a run given --stop-after-steps: stops it as a kill
+// would (its checkpoint stays), for testing --resume.
+struct StopRequested {
+  std::uint64_t step;
+};
+
+struct RunOptions {
+  bool overwrite = false;
+  bool resume = false;
+  std::uint64_t stop_after_steps = 0;  // 0: run to the end
+};
+
+nlohmann::json pvd_entries_json(const PvdCollection& pvd) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& [time, file] : pvd.entries()) list.push_back({time, file});
+  return list;
+}
+
 int run_command(const std::string& scene_path, const std::string& out_dir, const std::vector<std::string>& sets,
-                bool overwrite) {
+                const RunOptions& options) {
   const SceneDescription scene = load_scene(scene_path, sets);
-  ResultsDir dir(out_dir, overwrite);
+  ResultsDir dir(out_dir, options.overwrite, options.resume);
   const auto t0 = std::chrono::steady_clock::now();
   nlohmann::json summary;
   if (scene.type == SceneType::binary_collision) {
@@ -101,6 +152,30 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
   } else {
     PvdCollection pvd(dir.path("snapshots.pvd"));
     int snap_index = 0;
+    CheckpointFile resume;
+    if (dir.resuming()) {
+      resume = read_checkpoint_file(dir.checkpoint_path());
+      check_checkpoint_scene(scene, resume.header, scene_path);
+      // The snapshots the checkpoint knows of; later ones (written after it,
+      // before the interruption) are made again, identically.
+      std::vector<std::string> kept;
+      for (const auto& entry : resume.driver.at("snapshots")) {
+        pvd.add(entry.at(0).get<double>(), entry.at(1).get<std::string>());
+        kept.push_back(entry.at(1).get<std::string>());
+      }
+      snap_index = static_cast<int>(kept.size());
+      if (fs::exists(dir.path("snapshots")))
+        for (const auto& f : fs::directory_iterator(dir.path("snapshots"))) {
+          const std::string name = "snapshots/" + f.path().filename().string();
+          if (std::find(kept.begin(), kept.end(), name) == kept.end()) fs::remove(f.path());
+        }
+      if (!kept.empty()) pvd.write();
+      std::cerr << fmt::format("granseg: resuming {} at flow step {} of {} (t = {:.6g} s)\n", dir.checkpoint_path(),
+                               resume.header.flow_step, resume.header.flow_steps, resume.header.flow_time);
+    }
+    const auto maybe_stop = [&](std::uint64_t step) {
+      if (options.stop_after_steps && step >= options.stop_after_steps) throw StopRequested{step};
+    };
     RunHooks hooks;
     hooks.progress = print_progress;
     hooks.snapshot = [&](const Snapshot& s) {
@@ -112,8 +187,18 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
                  int_array("type", type), int_array("id", id)});
       pvd.add(s.time, name);
       pvd.write();
+      maybe_stop(s.step);
     };
-    RunOutput out = run_incline(scene, hooks);
+    hooks.checkpoint = [&](const Checkpoint& c) {
+      write_checkpoint_file(dir.checkpoint_path(), c.state, {{"snapshots", pvd_entries_json(pvd)}});
+      maybe_stop(c.step);
+    };
+    RunOutput out;
+    try {
+      out = run_incline(scene, hooks, resume.archive);
+    } catch (const ArchiveError& e) {
+      throw InputError(dir.checkpoint_path(), "", std::string("cannot resume from this checkpoint: ") + e.what());
+    }
     std::fputc('\n', stderr);
     summary = std::move(out.summary);
     for (const auto& t : out.tables) write_csv(dir.path(t.name + ".csv"), t.table);
@@ -184,14 +269,27 @@ int main(int argc, char** argv) {
 
   std::string scene_path, out_dir, data_path, bench_name, bench_out = "results/bench";
   std::vector<std::string> sets;
-  bool overwrite = false;
+  RunOptions run_options;
   std::uint64_t bench_steps = 2000;
 
   auto* run = app.add_subcommand("run", "run a scene and write its results");
   run->add_option("scene", scene_path, "scene file (TOML)")->required();
   run->add_option("--out", out_dir, "results directory")->required();
   run->add_option("--set", sets, "override a scene key: dotted.key=value (repeatable)");
-  run->add_flag("--overwrite", overwrite, "replace an existing results directory");
+  run->add_flag("--overwrite", run_options.overwrite,
+                "replace an existing results directory, or discard an interrupted run's DIR.partial");
+  run->add_flag("--resume", run_options.resume,
+                "continue the interrupted run in DIR.partial from its last checkpoint (give the same scene file and "
+                "--set options: a different scene is refused, naming the key); with no checkpoint there, start over");
+  run->add_option("--stop-after-steps", run_options.stop_after_steps,
+                  "testing: stop with exit status 3, like a kill, at the first snapshot or checkpoint at or after "
+                  "flow step N")
+      ->group("");  // hidden
+  run->footer(
+      "An interrupted incline run leaves DIR.partial with its last checkpoint (scene key "
+      "run.checkpoint_interval); run the same command again with --resume to continue it: the results are "
+      "those of an uninterrupted run. Exit status: 0 done; 2 bad input, or a checkpoint that cannot be "
+      "resumed; 1 other failure.");
 
   auto* prepare = app.add_subcommand("prepare", "build a scene's initial state and write it as LAMMPS data");
   prepare->add_option("scene", scene_path, "scene file (TOML)")->required();
@@ -211,11 +309,14 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    if (*run) return run_command(scene_path, out_dir, sets, overwrite);
+    if (*run) return run_command(scene_path, out_dir, sets, run_options);
     if (*prepare) return prepare_command(scene_path, data_path, sets);
     if (*bench) return bench_command(bench_name, bench_out, bench_steps);
     std::cout << scene_schema_markdown();
     return 0;
+  } catch (const StopRequested& stop) {
+    std::cerr << "\ngranseg: stopped at flow step " << stop.step << " (--stop-after-steps)\n";
+    return 3;
   } catch (const InputError& e) {
     std::cerr << "granseg: " << e.what() << "\n";
     return 2;

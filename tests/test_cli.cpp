@@ -133,3 +133,111 @@ BOOST_AUTO_TEST_CASE(overlapping_initial_beads_are_refused) {
   const fs::path out = work / "overlap";
   check_refused(granseg("run " + scene.string() + " --out " + out.string()), {"overlap.data", "atoms 2 and 3", "overlap"}, out);
 }
+
+namespace {
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// summary.json less what depends on the wall clock or on the interruption.
+nlohmann::json comparable_summary(const fs::path& dir) {
+  auto js = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  for (const char* key : {"wall_seconds", "particle_steps_per_second", "finished_at", "resumed_at_steps"}) js.erase(key);
+  js["preparation"].erase("settle_wall_seconds");
+  return js;
+}
+
+bool mentions(const std::string& text, const std::string& word) {
+  const bool found = text.find(word) != std::string::npos;
+  if (!found) BOOST_TEST_MESSAGE("'" << word << "' missing in: " << text);
+  return found;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(killed_run_resumes_to_the_uninterrupted_results) {
+  const fs::path scene = write_file("resume.toml", tiny_incline);
+  // Checkpoints at flow steps 0, 10000, 20000; snapshots at 0, 12500, 25000.
+  const std::string args = "run " + scene.string() + " --set run.checkpoint_interval=0.02 --out ";
+  const fs::path straight = work / "straight", resumed = work / "resumed";
+  const fs::path partial = resumed.string() + ".partial";
+  for (const auto& p : {straight, resumed, partial}) fs::remove_all(p);
+  const auto r0 = granseg(args + straight.string());
+  BOOST_REQUIRE_MESSAGE(r0.status == 0, r0.output);
+  BOOST_TEST(!fs::exists(straight / "checkpoint.bin"));  // a finished run has nothing to resume
+
+  // "Killed" at the snapshot of step 12500, after the checkpoint of step 10000.
+  const auto r1 = granseg(args + resumed.string() + " --stop-after-steps 11000");
+  BOOST_TEST(r1.status == 3, r1.output);
+  BOOST_TEST(!fs::exists(resumed));
+  BOOST_TEST(fs::exists(partial / "checkpoint.bin"));
+  BOOST_TEST(fs::exists(partial / "snapshots/state_000001.vtp"));  // written after the checkpoint
+
+  // Without --resume the interrupted run is neither lost nor silently restarted.
+  const auto r2 = granseg(args + resumed.string());
+  BOOST_TEST(r2.status == 2, r2.output);
+  BOOST_TEST(mentions(r2.output, "--resume"));
+  BOOST_TEST(fs::exists(partial / "checkpoint.bin"));
+
+  // A changed scene is refused, naming the key; the checkpoint stays.
+  const auto r3 = granseg(args + resumed.string() + " --resume --set scene.slope_deg=23");
+  BOOST_TEST(r3.status == 2, r3.output);
+  BOOST_TEST(mentions(r3.output, "scene.slope_deg"));
+  BOOST_TEST(fs::exists(partial / "checkpoint.bin"));
+
+  const auto r4 = granseg(args + resumed.string() + " --resume");
+  BOOST_REQUIRE_MESSAGE(r4.status == 0, r4.output);
+  BOOST_TEST(mentions(r4.output, "resuming"));
+  BOOST_TEST(!fs::exists(partial));
+  BOOST_TEST(!fs::exists(resumed / "checkpoint.bin"));
+  BOOST_TEST(comparable_summary(resumed) == comparable_summary(straight));
+  const auto js = nlohmann::json::parse(std::ifstream(resumed / "summary.json"));
+  BOOST_TEST(js["resumed_at_steps"] == nlohmann::json::array({10000}));
+  for (const char* file : {"tracers.csv", "profiles.csv", "flow.csv", "snapshots.pvd", "snapshots/state_000000.vtp",
+                           "snapshots/state_000001.vtp", "snapshots/state_000002.vtp"})
+    BOOST_TEST((read_text(resumed / file) == read_text(straight / file)), file);
+  std::size_t snapshots = 0;
+  for ([[maybe_unused]] const auto& f : fs::directory_iterator(resumed / "snapshots")) ++snapshots;
+  BOOST_TEST(snapshots == 3u);
+}
+
+BOOST_AUTO_TEST_CASE(damaged_checkpoints_are_refused) {
+  const fs::path scene = write_file("damaged.toml", tiny_incline);
+  const std::string args = "run " + scene.string() + " --set run.checkpoint_interval=0.02 --out ";
+  const fs::path out = work / "damaged";
+  const fs::path partial = out.string() + ".partial", checkpoint = partial / "checkpoint.bin";
+  fs::remove_all(out);
+  fs::remove_all(partial);
+  const auto r0 = granseg(args + out.string() + " --stop-after-steps 1");
+  BOOST_REQUIRE_MESSAGE(r0.status == 3, r0.output);
+  const std::string good = read_text(checkpoint);
+  BOOST_REQUIRE(good.size() > 1000);
+
+  const auto refused = [&](const std::string& content, const std::string& why) {
+    std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << content;
+    const auto r = granseg(args + out.string() + " --resume");
+    BOOST_TEST(r.status == 2, r.output);
+    BOOST_TEST(mentions(r.output, "checkpoint.bin"));
+    BOOST_TEST(mentions(r.output, why));
+    BOOST_TEST(!fs::exists(out));
+    BOOST_TEST(fs::exists(checkpoint));  // left for the user to inspect or discard
+  };
+  refused(good.substr(0, good.size() / 2), "truncated");
+  std::string flipped = good;
+  flipped[good.size() / 3] ^= 0x01;
+  refused(flipped, "corrupt");
+  refused("not a checkpoint at all\n", "not a granseg checkpoint");
+
+  // --overwrite discards the interrupted run and starts over.
+  const auto r1 = granseg(args + out.string() + " --overwrite");
+  BOOST_TEST(r1.status == 0, r1.output);
+  BOOST_TEST(!fs::exists(partial));
+  // --resume with nothing to resume runs from the start.
+  const fs::path fresh = work / "fresh";
+  fs::remove_all(fresh);
+  const auto r2 = granseg(args + fresh.string() + " --resume");
+  BOOST_TEST(r2.status == 0, r2.output);
+  BOOST_TEST(comparable_summary(fresh) == comparable_summary(out));
+}

@@ -43,12 +43,16 @@ struct ConstantCollisionTime {
     return {w * w + g * g, 2.0 * std::abs(g)};
   }
   SpringDashpot operator()(double m_eff) const { return {k_per_mass * m_eff, c_per_mass * m_eff}; }
+  template <class Self, class Ar>
+  static void archive_fields(Self& s, Ar& ar) { ar(s.k_per_mass, s.c_per_mass); }
 };
 
 struct ConstantStiffness {
   double kn;       // [N/m]
   double gamma_n;  // LAMMPS convention [1/s]
   SpringDashpot operator()(double m_eff) const { return {kn, gamma_n * m_eff}; }
+  template <class Self, class Ar>
+  static void archive_fields(Self& s, Ar& ar) { ar(s.kn, s.gamma_n); }
 };
 
 // Normal force magnitude (positive = repulsive) for overlap delta > 0 and

@@ -18,6 +18,9 @@ struct Box {
 
   double length(int k) const { return hi[k] - lo[k]; }
 
+  template <class Self, class Ar>
+  static void archive_fields(Self& s, Ar& ar) { ar(s.lo, s.hi, s.periodic); }
+
   // Shift that brings a separation to its minimum image.
   Vec minimum_image_shift(const Vec& dx) const {
     Vec s = Vec::Zero();

@@ -34,6 +34,13 @@ struct Particles {
   std::vector<std::array<int, D>> image;  // periodic images crossed (unwrapped x = x + image*L)
 
   std::size_t size() const { return x.size(); }
+  // Whether every array has one entry per bead (a restored state must).
+  bool consistent() const {
+    const std::size_t n = size();
+    return v.size() == n && f.size() == n && w.size() == n && torque.size() == n && radius.size() == n &&
+           mass.size() == n && inv_mass.size() == n && inv_inertia.size() == n && id.size() == n &&
+           type.size() == n && image.size() == n;
+  }
   bool is_wall(std::size_t i) const { return inv_mass[i] == 0.0; }
 
   // Appends a bead of the given radius and mass (mass <= 0: a wall bead).
@@ -83,6 +90,12 @@ struct Particles {
     };
     apply(x); apply(v); apply(f); apply(w); apply(torque); apply(radius); apply(mass);
     apply(inv_mass); apply(inv_inertia); apply(id); apply(type); apply(image);
+  }
+
+  // Every array, for checkpoints (core/archive.hpp).
+  template <class Self, class Ar>
+  static void archive_fields(Self& s, Ar& ar) {
+    ar(s.x, s.v, s.f, s.w, s.torque, s.radius, s.mass, s.inv_mass, s.inv_inertia, s.id, s.type, s.image);
   }
 
   void resize(std::size_t n) {

@@ -27,11 +27,13 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "contact/contact_law.hpp"
+#include "core/archive.hpp"
 #include "core/box.hpp"
 #include "core/particles.hpp"
 #include "neighbours/pair_list.hpp"
@@ -42,12 +44,19 @@ struct NormalState {
   double overlap = 0.0;  // > 0 while in contact (last step's overlap)
   double fn = 0.0;       // last step's normal force magnitude
   void swap_beads() {}   // symmetric in i and j
+  template <class Self, class Ar>
+  static void archive_fields(Self& s, Ar& ar) { ar(s.overlap, s.fn); }
 };
 
 template <int D>
 struct FrictionState : NormalState {
   typename Dim<D>::Vec zeta = Dim<D>::Vec::Zero();  // tangential displacement of i relative to j
   void swap_beads() { zeta = -zeta; }
+  template <class Self, class Ar>
+  static void archive_fields(Self& s, Ar& ar) {
+    NormalState::archive_fields(s, ar);
+    ar(s.zeta);
+  }
 };
 
 template <int D, class Normal, bool Friction>
@@ -150,10 +159,55 @@ class DemSystem {
 
   std::size_t rebuilds() const { return pairs.builds; }
 
+  // Checkpoints: the whole state between two steps, private arrays included,
+  // so that a system restored into a fresh DemSystem continues bitwise as
+  // the saved one would have (same arrays, same pair order and history, same
+  // list-build and reordering schedule). Costs nothing in step().
+  void save(ArchiveWriter& ar) const {
+    ar.section("DemSystem");
+    ar(std::int32_t(D), std::int32_t(Friction), std::int32_t(normal_model_code()));
+    fields(*this, ar);
+  }
+
+  // Throws ArchiveError for another dimension, model or friction flag, a
+  // truncated buffer or arrays that do not agree in size; *this is then
+  // unusable (restore into a fresh system and discard it on error).
+  void restore(ArchiveReader& ar) {
+    ar.section("DemSystem");
+    std::int32_t d = 0, friction_flag = 0, model = 0;
+    ar(d, friction_flag, model);
+    if (d != D || friction_flag != std::int32_t(Friction) || model != normal_model_code())
+      throw ArchiveError("the checkpoint holds a " + std::to_string(d) + "D system, friction " +
+                         std::to_string(friction_flag) + ", normal model " + std::to_string(model) +
+                         "; this one is " + std::to_string(D) + "D, friction " + std::to_string(int(Friction)) +
+                         ", normal model " + std::to_string(normal_model_code()));
+    fields(*this, ar);
+    const std::size_t n = p.size();
+    bool ok = p.consistent() && vp_.size() == n && x_built_.size() == n;
+    for (const auto* block : {&pairs.small, &pairs.large}) {
+      ok = ok && block->state.size() == block->pairs.size();
+      for (const auto& pr : block->pairs)
+        ok = ok && pr.i < pr.j && pr.j < n && pr.image < ImageShifts<D>::count;
+    }
+    if (!ok) throw ArchiveError("inconsistent DEM state in the checkpoint (array sizes or pair indices)");
+    pairs.images.set(box);
+    impulses_.clear();
+  }
+
  private:
   std::vector<Vec> vp_;      // predicted velocities, used by the dashpot only
   std::vector<Vec> x_built_;
-  std::vector<std::pair<std::uint32_t, Vec>> impulses_;  // entry/exit corrections of this step
+  std::vector<std::pair<std::uint32_t, Vec>> impulses_;  // entry/exit corrections of this step (empty between steps)
+
+  static constexpr int normal_model_code() { return std::is_same_v<Normal, ConstantCollisionTime> ? 0 : 1; }
+
+  template <class Self, class Ar>
+  static void fields(Self& s, Ar& ar) {
+    std::uint64_t sort_every = s.sort_every_builds;
+    ar(s.p, s.box, s.normal, s.stiffness_ratio, s.friction, s.dt, s.gravity, s.sticky_plane, sort_every, s.reorders,
+       s.pairs, s.steps, s.time, s.vp_, s.x_built_);
+    if constexpr (!std::is_const_v<Self>) s.sort_every_builds = static_cast<std::size_t>(sort_every);
+  }
 
   void wrap() {
     for (std::size_t i = 0; i < p.size(); ++i)

@@ -196,6 +196,10 @@ std::vector<SchemaKey> make_schema() {
            "depth-profile bin width, in d"),
       real("run.progress_interval", [](auto& s) -> auto& { return s.run.progress_interval; }, open(0, inf),
            "a progress line every this many wall-clock seconds"),
+      real("run.checkpoint_interval", [](auto& s) -> auto& { return s.run.checkpoint_interval; },
+           right_open(0, inf),
+           "flow checkpoint for --resume: at the start of the flow, then at the first sample after every this "
+           "[s] of flow; 0 = none"),
 
       text("initial.lammps_data", KeyType::path, [](auto& s) -> auto& { return s.initial.lammps_data; },
            "start from this LAMMPS data file (atom_style sphere); empty = build the scene"),

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/box.hpp"
@@ -63,6 +64,9 @@ struct PairBlock {
   std::vector<State> state;
 
   void clear() { pairs.clear(); state.clear(); }
+
+  template <class Self, class Ar>
+  static void archive_fields(Self& s, Ar& ar) { ar(s.pairs, s.state); }
 
   // After beads were permuted (new index of old bead b is new_index[b]):
   // renumbers the pairs, keeping i < j and the (i, j) order, and their state.
@@ -121,6 +125,16 @@ class PairList {
   void renumber(const std::vector<std::uint32_t>& new_index) {
     small.renumber(new_index, ImageShifts<D>::count);
     large.renumber(new_index, ImageShifts<D>::count);
+  }
+
+  // What survives between builds: the pairs with their states and the
+  // build parameters. The cell grid is rebuilt from scratch at every build,
+  // and the image shifts follow from the box (images.set).
+  template <class Self, class Ar>
+  static void archive_fields(Self& s, Ar& ar) {
+    std::uint64_t builds = s.builds;
+    ar(s.small, s.large, s.skin, s.large_radius_threshold, builds);
+    if constexpr (!std::is_const_v<Self>) s.builds = static_cast<std::size_t>(builds);
   }
 
   void clear_state() {

@@ -87,6 +87,9 @@ struct RunParams {
   double snapshot_interval = 0;  // ParaView snapshots every this [s]; 0 = none
   double profile_bin = 0.5;      // depth-profile bin, in d
   double progress_interval = 2;  // progress line every this many wall seconds
+  // Checkpoint (for --resume) at the start of the flow and then at the first
+  // sample after every this many simulated seconds of flow [s]; 0 = none.
+  double checkpoint_interval = 0.1;
 };
 
 struct InitialParams {

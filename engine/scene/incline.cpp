@@ -5,7 +5,9 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <sstream>
 
+#include "io/checkpoint.hpp"
 #include "io/input_error.hpp"
 #include "observables/series_analysis.hpp"
 #include "scene/dispatch.hpp"
@@ -33,6 +35,43 @@ double mean_bead_measure(const SceneDescription& s) {
   const double moment = b > a ? (std::pow(b, D + 1) - std::pow(a, D + 1)) / ((D + 1) * (b - a)) : std::pow(a, D);
   return Dim<D>::measure(1.0) * moment;
 }
+
+// Samples of the flow: tracer positions, the mean velocity, depth profiles.
+template <int D>
+struct FlowSamples {
+  std::vector<double> t, mean_vx, kinetic_energy;
+  std::vector<std::vector<std::array<double, 3>>> tracer_xyz;  // [tracer][sample]
+  std::vector<std::vector<double>> volume, mobile_volume, vx_volume;  // [sample][bin]
+
+  template <class Self, class Ar>
+  static void archive_fields(Self& s, Ar& ar) {
+    ar(s.t, s.mean_vx, s.kinetic_energy, s.tracer_xyz, s.volume, s.mobile_volume, s.vx_volume);
+  }
+};
+
+// The flow phase between two steps, beside the DEM state: what a checkpoint
+// holds to continue the flow exactly.
+template <int D>
+struct FlowState {
+  std::uint64_t step = 0;                  // flow steps done
+  std::vector<std::uint64_t> tracers;      // tracer indices (valid for `seen_order`)
+  std::vector<std::int64_t> tracer_ids;
+  std::uint64_t seen_order = 0;            // sys.reorders when `tracers` was found
+  std::uint64_t walls = 0, flowing = 0;    // bead counts at the start of the flow
+  double wall_cover = 0.0;                 // base cover at the start of the flow
+  std::uint64_t builds0 = 0;               // list builds before the flow
+  double wall_seconds = 0.0;               // flow wall time of earlier sessions, up to their checkpoint
+  std::vector<std::uint64_t> resumed_at;   // flow steps this run was resumed at
+  FlowSamples<D> samples;
+
+  template <class Self, class Ar>
+  static void archive_fields(Self& s, Ar& ar) {
+    ar(s.step, s.tracers, s.tracer_ids, s.seen_order, s.walls, s.flowing, s.wall_cover, s.builds0, s.wall_seconds,
+       s.resumed_at);
+    ar.section("FlowSamples");
+    ar(s.samples);
+  }
+};
 
 template <class Sys>
 class Incline {
@@ -63,7 +102,51 @@ class Incline {
     if (!has_tracers) release_tracers();
   }
 
+  // The flow: begin_flow() tilts and takes the first sample (and snapshot and
+  // checkpoint); flow() runs it to the end and analyses it. After restore()
+  // from a checkpoint, flow() continues where the checkpoint was taken.
+  void begin_flow();
   RunOutput flow();
+
+  // The state of the flow after `flow_.step` steps, as a checkpoint archive.
+  std::vector<std::byte> save() const {
+    ArchiveWriter ar;
+    CheckpointHeader h = checkpoint_header_for(s_);
+    h.flow_step = flow_.step;
+    h.flow_steps = total_steps();
+    h.flow_time = sys_.time;
+    write_checkpoint_header(ar, h);
+    ar.section("Incline");
+    std::ostringstream rng;
+    rng << rng_;
+    ar(rng.str(), next_id_, preparation_.dump(), flow_);
+    sys_.save(ar);
+    ar.section("end");
+    return ar.take();
+  }
+
+  // Replaces prepare() + begin_flow(). Throws InputError when the checkpoint
+  // is of another scene (naming the first differing key), ArchiveError when
+  // it cannot be read.
+  void restore(std::span<const std::byte> bytes) {
+    ArchiveReader ar(bytes);
+    const CheckpointHeader h = read_checkpoint_header(ar);
+    check_checkpoint_scene(s_, h, s_.source.empty() ? std::string("scene") : s_.source);
+    ar.section("Incline");
+    std::string rng, preparation;
+    ar(rng, next_id_, preparation, flow_);
+    std::istringstream(rng) >> rng_;
+    preparation_ = nlohmann::json::parse(preparation);
+    sys_.restore(ar);
+    ar.section("end");
+    if (!ar.at_end()) throw ArchiveError("unexpected bytes after the end of the checkpoint");
+    if (flow_.step != h.flow_step || flow_.tracers.size() != flow_.tracer_ids.size() ||
+        flow_.samples.tracer_xyz.size() != flow_.tracers.size())
+      throw ArchiveError("inconsistent flow state in the checkpoint");
+    for (const auto t : flow_.tracers)
+      if (t >= sys_.p.size()) throw ArchiveError("inconsistent flow state in the checkpoint (tracer index)");
+    flow_.resumed_at.push_back(flow_.step);
+  }
 
   LammpsData state() const { return to_lammps_data<D>(sys_.p, sys_.box, s_, "granseg incline state"); }
 
@@ -90,6 +173,30 @@ class Incline {
   double d_ = 0;
   std::int64_t next_id_ = 1;
   nlohmann::json preparation_;
+  FlowState<D> flow_;
+
+  std::uint64_t total_steps() const { return static_cast<std::uint64_t>(std::llround(s_.run.duration / sys_.dt)); }
+  std::uint64_t steps_per(double interval) const {
+    return interval > 0 ? std::max<std::uint64_t>(1, std::llround(interval / sys_.dt)) : 0;
+  }
+
+  // Tracers are followed by index, re-found by id when the engine reorders beads.
+  void refresh_tracers() {
+    if (sys_.reorders == flow_.seen_order) return;
+    flow_.seen_order = sys_.reorders;
+    const auto& p = sys_.p;
+    for (std::size_t i = 0, k = 0; i < p.size() && k < flow_.tracers.size(); ++i)
+      if (p.type[i] == BeadType::tracer)
+        for (std::size_t t = 0; t < flow_.tracer_ids.size(); ++t)
+          if (p.id[i] == flow_.tracer_ids[t]) flow_.tracers[t] = i, ++k;
+  }
+
+  void sample();
+
+  void checkpoint(double wall_seconds_now) {
+    flow_.wall_seconds = wall_seconds_now;
+    hooks_.checkpoint({save(), flow_.step, total_steps(), sys_.time});
+  }
 
   double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
 
@@ -318,9 +425,10 @@ class Incline {
     sys_.steps = 0;
   }
 
-  Snapshot snapshot() const {
+  Snapshot snapshot(std::uint64_t step) const {
     Snapshot snap;
     snap.time = sys_.time;
+    snap.step = step;
     for (std::size_t i = 0; i < sys_.p.size(); ++i) {
       std::array<double, 3> x{}, v{}, w{};
       if constexpr (D == 2) {
@@ -345,102 +453,112 @@ class Incline {
 
 namespace {
 
-// Samples of the flow: tracer positions, the mean velocity, depth profiles.
-template <int D>
-struct FlowSamples {
-  std::vector<double> t, mean_vx, kinetic_energy;
-  std::vector<std::vector<std::array<double, 3>>> tracer_xyz;  // [tracer][sample]
-  std::vector<std::vector<double>> volume, mobile_volume, vx_volume;  // [sample][bin]
-};
+template <class Sys>
+void Incline<Sys>::sample() {
+  refresh_tracers();
+  const auto& p = sys_.p;
+  auto& fs = flow_.samples;
+  const double bin = s_.run.profile_bin * d_;
+  fs.t.push_back(sys_.time);
+  for (std::size_t k = 0; k < flow_.tracers.size(); ++k) {
+    const Vec u = sys_.unwrapped(flow_.tracers[k]);
+    std::array<double, 3> xyz{};
+    xyz[0] = u[0];
+    xyz[2] = u[D - 1];
+    if constexpr (D == 3) xyz[1] = u[1];
+    fs.tracer_xyz[k].push_back(xyz);
+  }
+  double vx = 0.0;
+  std::size_t nflow = 0;
+  std::vector<double> vol, mvol, vxvol;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double z = p.x[i][D - 1], r = p.radius[i];
+    if (p.type[i] == BeadType::flowing) vx += p.v[i][0], ++nflow;
+    const std::size_t b0 = static_cast<std::size_t>(std::max(0.0, std::floor((z - r) / bin)));
+    const std::size_t b1 = static_cast<std::size_t>(std::max(0.0, std::floor((z + r) / bin)));
+    if (b1 >= vol.size()) vol.resize(b1 + 1, 0.0), mvol.resize(b1 + 1, 0.0), vxvol.resize(b1 + 1, 0.0);
+    for (std::size_t b = b0; b <= b1; ++b) {
+      const double v = volume_in_slab<D>(r, z, b * bin, (b + 1) * bin);
+      vol[b] += v;
+      if (!p.is_wall(i)) mvol[b] += v, vxvol[b] += v * p.v[i][0];
+    }
+  }
+  fs.mean_vx.push_back(nflow ? vx / double(nflow) : 0.0);
+  fs.kinetic_energy.push_back(sys_.kinetic_energy());
+  fs.volume.push_back(std::move(vol));
+  fs.mobile_volume.push_back(std::move(mvol));
+  fs.vx_volume.push_back(std::move(vxvol));
+}
+
+template <class Sys>
+void Incline<Sys>::begin_flow() {
+  tilt();
+  const auto& p = sys_.p;
+  flow_ = {};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.type[i] == BeadType::tracer) {
+      flow_.tracers.push_back(i);
+      flow_.tracer_ids.push_back(p.id[i]);
+    }
+    if (p.type[i] == BeadType::wall) {
+      ++flow_.walls;
+      flow_.wall_cover += D == 3 ? std::numbers::pi * p.radius[i] * p.radius[i] : 2 * p.radius[i];
+    }
+    flow_.flowing += p.type[i] == BeadType::flowing;
+  }
+  flow_.seen_order = sys_.reorders;
+  flow_.samples.tracer_xyz.resize(flow_.tracers.size());
+  flow_.builds0 = sys_.rebuilds();
+  sample();
+  if (steps_per(s_.run.snapshot_interval) && hooks_.snapshot) hooks_.snapshot(snapshot(0));
+  if (steps_per(s_.run.checkpoint_interval) && hooks_.checkpoint) checkpoint(0.0);
+}
 
 template <class Sys>
 RunOutput Incline<Sys>::flow() {
-  tilt();
   auto& p = sys_.p;
   const double bin = s_.run.profile_bin * d_;
   const double area = horizontal_area<D>(sys_.box);
-  std::vector<std::size_t> tracers;
-  std::size_t walls = 0, flowing = 0;
-  double wall_cover = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.type[i] == BeadType::tracer) tracers.push_back(i);
-    if (p.type[i] == BeadType::wall) {
-      ++walls;
-      wall_cover += D == 3 ? std::numbers::pi * p.radius[i] * p.radius[i] : 2 * p.radius[i];
-    }
-    flowing += p.type[i] == BeadType::flowing;
-  }
-  // Tracers are followed by index, re-found by id when the engine reorders beads.
-  std::vector<std::int64_t> tracer_ids;
-  for (std::size_t i : tracers) tracer_ids.push_back(p.id[i]);
-  std::uint64_t seen_order = sys_.reorders;
-  auto refresh_tracers = [&] {
-    if (sys_.reorders == seen_order) return;
-    seen_order = sys_.reorders;
-    for (std::size_t i = 0, k = 0; i < p.size() && k < tracers.size(); ++i)
-      if (p.type[i] == BeadType::tracer)
-        for (std::size_t t = 0; t < tracer_ids.size(); ++t)
-          if (p.id[i] == tracer_ids[t]) tracers[t] = i, ++k;
-  };
-  FlowSamples<D> fs;
-  fs.tracer_xyz.resize(tracers.size());
+  auto& fs = flow_.samples;
+  auto& tracers = flow_.tracers;
+  const auto& tracer_ids = flow_.tracer_ids;
 
-  auto sample = [&] {
-    refresh_tracers();
-    fs.t.push_back(sys_.time);
-    for (std::size_t k = 0; k < tracers.size(); ++k) {
-      const Vec u = sys_.unwrapped(tracers[k]);
-      std::array<double, 3> xyz{};
-      xyz[0] = u[0];
-      xyz[2] = u[D - 1];
-      if constexpr (D == 3) xyz[1] = u[1];
-      fs.tracer_xyz[k].push_back(xyz);
-    }
-    double vx = 0.0;
-    std::size_t nflow = 0;
-    std::vector<double> vol, mvol, vxvol;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const double z = p.x[i][D - 1], r = p.radius[i];
-      if (p.type[i] == BeadType::flowing) vx += p.v[i][0], ++nflow;
-      const std::size_t b0 = static_cast<std::size_t>(std::max(0.0, std::floor((z - r) / bin)));
-      const std::size_t b1 = static_cast<std::size_t>(std::max(0.0, std::floor((z + r) / bin)));
-      if (b1 >= vol.size()) vol.resize(b1 + 1, 0.0), mvol.resize(b1 + 1, 0.0), vxvol.resize(b1 + 1, 0.0);
-      for (std::size_t b = b0; b <= b1; ++b) {
-        const double v = volume_in_slab<D>(r, z, b * bin, (b + 1) * bin);
-        vol[b] += v;
-        if (!p.is_wall(i)) mvol[b] += v, vxvol[b] += v * p.v[i][0];
-      }
-    }
-    fs.mean_vx.push_back(nflow ? vx / double(nflow) : 0.0);
-    fs.kinetic_energy.push_back(sys_.kinetic_energy());
-    fs.volume.push_back(std::move(vol));
-    fs.mobile_volume.push_back(std::move(mvol));
-    fs.vx_volume.push_back(std::move(vxvol));
+  const std::uint64_t total = total_steps();
+  const std::uint64_t every = steps_per(s_.run.sample_interval);
+  const std::uint64_t snap_every = steps_per(s_.run.snapshot_interval);
+  const std::uint64_t check_every = hooks_.checkpoint ? steps_per(s_.run.checkpoint_interval) : 0;
+  const std::uint64_t first = flow_.step;
+  // Checkpoints come at the first sample at or after each multiple of
+  // check_every (after that step's snapshot, so a resumed run repeats none).
+  auto next_multiple = [&](std::uint64_t n) {
+    return check_every ? (n / check_every + 1) * check_every : std::numeric_limits<std::uint64_t>::max();
   };
-
-  const std::uint64_t total = static_cast<std::uint64_t>(std::llround(s_.run.duration / sys_.dt));
-  const std::uint64_t every = std::max<std::uint64_t>(1, std::llround(s_.run.sample_interval / sys_.dt));
-  const std::uint64_t snap_every =
-      s_.run.snapshot_interval > 0 ? std::max<std::uint64_t>(1, std::llround(s_.run.snapshot_interval / sys_.dt)) : 0;
-  const std::size_t builds0 = sys_.rebuilds();
+  std::uint64_t next_check = next_multiple(first);
+  const double wall_before = flow_.wall_seconds;  // earlier sessions of a resumed run
   const auto t0 = Clock::now();
   auto last_report = t0;
-  sample();
-  if (snap_every && hooks_.snapshot) hooks_.snapshot(snapshot());
-  for (std::uint64_t n = 1; n <= total; ++n) {
+  for (std::uint64_t n = first + 1; n <= total; ++n) {
     sys_.step();
-    if (n % every == 0) sample();
-    if (snap_every && n % snap_every == 0 && hooks_.snapshot) hooks_.snapshot(snapshot());
+    if (snap_every && n % snap_every == 0 && hooks_.snapshot) hooks_.snapshot(snapshot(n));
+    if (n % every == 0) {
+      sample();
+      if (n >= next_check) {
+        flow_.step = n;
+        checkpoint(wall_before + seconds_since(t0));
+        next_check = next_multiple(n);
+      }
+    }
     if (hooks_.progress && (n & 255) == 0 && seconds_since(last_report) > s_.run.progress_interval) {
       last_report = Clock::now();
-      const double rate = n / seconds_since(t0);
+      const double rate = double(n - first) / seconds_since(t0);
       std::string detail;
       refresh_tracers();
       if (!tracers.empty()) detail = "tracer z = " + std::to_string(sys_.p.x[tracers[0]][D - 1]) + " m";
       hooks_.progress({"flow", sys_.time, s_.run.duration, rate, double(total - n) / rate, detail});
     }
   }
-  const double wall = seconds_since(t0);
+  flow_.step = std::max(first, total);
+  const double wall = wall_before + seconds_since(t0);
 
   // Steady flow: MSER-5 truncation of the mean-velocity series.
   const std::size_t k0 = mser_truncation(fs.mean_vx);
@@ -517,13 +635,14 @@ RunOutput Incline<Sys>::flow() {
   js["steps"] = total;
   js["time_step"] = sys_.dt;
   js["particles"] = p.size();
-  js["flowing_beads"] = flowing;
-  js["wall_beads"] = walls;
+  js["flowing_beads"] = flow_.flowing;
+  js["wall_beads"] = flow_.walls;
   js["tracer_count"] = tracers.size();
-  js["base_areal_compacity"] = wall_cover / area;
+  js["base_areal_compacity"] = flow_.wall_cover / area;
   js["wall_seconds"] = wall;
   js["particle_steps_per_second"] = double(p.size()) * double(total) / wall;
-  js["neighbour_rebuilds"] = sys_.rebuilds() - builds0;
+  js["neighbour_rebuilds"] = sys_.rebuilds() - flow_.builds0;
+  js["resumed_at_steps"] = flow_.resumed_at;
   js["preparation"] = preparation_;
 
   Table series{{"t", "mean_vx", "kinetic_energy"}, {}};
@@ -539,10 +658,15 @@ RunOutput Incline<Sys>::flow() {
 
 }  // namespace
 
-RunOutput run_incline(const SceneDescription& s, const RunHooks& hooks) {
+RunOutput run_incline(const SceneDescription& s, const RunHooks& hooks, std::span<const std::byte> resume_from) {
   return dispatch_system(s, [&]<class Sys>() {
     Incline<Sys> scene(s, hooks);
-    scene.prepare();
+    if (resume_from.empty()) {
+      scene.prepare();
+      scene.begin_flow();
+    } else {
+      scene.restore(resume_from);
+    }
     return scene.flow();
   });
 }

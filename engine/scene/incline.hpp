@@ -6,13 +6,22 @@
 //     (and y in 3D); observables are sampled every run.sample_interval.
 #pragma once
 
+#include <cstddef>
+#include <span>
+
 #include "io/lammps_data.hpp"
 #include "scene/description.hpp"
 #include "scene/run_output.hpp"
 
 namespace granseg {
 
-RunOutput run_incline(const SceneDescription& s, const RunHooks& hooks);
+// Prepares the bed (or reads it), then flows it. With `resume_from` (a
+// Checkpoint's state from an earlier run of the same scene) it skips the
+// preparation and continues the flow from the checkpoint: the output is then
+// that of the uninterrupted run, wall-clock fields aside. Throws InputError
+// when the checkpoint is of another scene (naming the first differing key)
+// and ArchiveError when it cannot be read.
+RunOutput run_incline(const SceneDescription& s, const RunHooks& hooks, std::span<const std::byte> resume_from = {});
 
 // Steps 1 and 2 only (or the state of initial.lammps_data with tracers
 // released), as a LAMMPS data file's content: for side-by-side runs.

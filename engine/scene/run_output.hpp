@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -31,6 +32,7 @@ struct RunOutput {
 // Bead state in 3D coordinates (2D scenes put their vertical axis in z, y = 0).
 struct Snapshot {
   double time = 0;
+  std::uint64_t step = 0;  // flow steps done
   std::vector<std::array<double, 3>> x, v, omega;
   std::vector<double> radius;
   std::vector<int> type;
@@ -46,9 +48,23 @@ struct Progress {
   std::string detail;      // e.g. the first tracer's height, to watch a long run
 };
 
+// Everything the run needs to continue exactly from here, as an in-memory
+// archive (header and layout: io/checkpoint.hpp). Handed out at the start of
+// the flow and every run.checkpoint_interval; passing `state` back to the
+// scene's run function continues the run bitwise as if never interrupted.
+struct Checkpoint {
+  std::vector<std::byte> state;
+  std::uint64_t step = 0;         // flow steps done
+  std::uint64_t total_steps = 0;  // flow steps planned
+  double time = 0;                // simulated flow time [s]
+};
+
+// A hook may throw to stop the run (the exception leaves the run function);
+// the checkpoints handed out before stay valid.
 struct RunHooks {
   std::function<void(const Progress&)> progress;
   std::function<void(const Snapshot&)> snapshot;
+  std::function<void(const Checkpoint&)> checkpoint;
 };
 
 }  // namespace granseg

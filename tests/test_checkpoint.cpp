@@ -1,0 +1,347 @@
+// Checkpoints, 2D and 3D: a DEM system saved mid-run and restored into a
+// fresh one continues bitwise as the uninterrupted run; an incline resumed
+// from a mid-flow checkpoint gives the uninterrupted run's summary and
+// tables; bad archives and changed scenes are refused.
+#define BOOST_TEST_MODULE checkpoint
+#include <boost/test/unit_test.hpp>
+
+#include "dims.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "dem/dem_system.hpp"
+#include "io/checkpoint.hpp"
+#include "io/input_error.hpp"
+#include "scene/incline.hpp"
+#include "scene/model_factory.hpp"
+
+using namespace granseg;
+
+namespace {
+
+template <int D>
+using System = DemSystem<D, ConstantCollisionTime, true>;
+
+// A dense periodic gas with friction (every direction periodic), some wall
+// beads, one large bead (the large-pair block) and Morton reordering at
+// every list build, so that every part of the state is exercised.
+template <int D>
+System<D> periodic_gas(std::uint64_t seed) {
+  SceneDescription s;
+  s.dimension = D;
+  System<D> sys;
+  configure_contact(sys, s);
+  sys.set_skin(0.02 * s.beads.diameter);
+  sys.sort_every_builds = 1;
+  sys.gravity[D - 1] = -1.0;
+  const double d = s.beads.diameter;
+  const int per_side = D == 2 ? 12 : 6;
+  for (int k = 0; k < D; ++k) sys.box.hi[k] = per_side * 1.02 * d, sys.box.periodic[k] = true;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int total = D == 2 ? per_side * per_side : per_side * per_side * per_side;
+  const int mid = per_side / 2;
+  for (int c = 0; c < total; ++c) {
+    typename Dim<D>::Vec x;
+    int rest = c;
+    bool near_mid = true;
+    for (int k = 0; k < D; ++k, rest /= per_side) {
+      x[k] = (rest % per_side + 0.5) * 1.02 * d;
+      near_mid = near_mid && std::abs(rest % per_side - mid) <= 1;
+    }
+    if (near_mid) continue;  // room for the large bead
+    const double r = 0.5 * d * (1 + 0.05 * u(rng));
+    sys.p.add(x, r, bead_mass<D>(s, r), c % 7 == 0 ? BeadType::wall : BeadType::flowing, c + 1);
+    if (c % 7 == 0) continue;
+    for (int k = 0; k < D; ++k) sys.p.v.back()[k] = 0.5 * u(rng);
+    if constexpr (D == 2) sys.p.w.back() = 50 * u(rng);
+    else sys.p.w.back() = 50 * typename Dim<D>::Vec(u(rng), u(rng), u(rng));
+  }
+  typename Dim<D>::Vec centre;
+  for (int k = 0; k < D; ++k) centre[k] = (mid + 0.5) * 1.02 * d;
+  sys.p.add(centre, 0.9 * d, bead_mass<D>(s, 0.9 * d), BeadType::tracer, total + 1);
+  for (int k = 0; k < D; ++k) sys.p.v.back()[k] = 0.3;
+  sys.reset();
+  return sys;
+}
+
+template <class T>
+bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+template <int D>
+void require_identical(const System<D>& a, const System<D>& b) {
+  BOOST_TEST(same_bytes(a.p.x, b.p.x));
+  BOOST_TEST(same_bytes(a.p.v, b.p.v));
+  BOOST_TEST(same_bytes(a.p.f, b.p.f));
+  BOOST_TEST(same_bytes(a.p.w, b.p.w));
+  BOOST_TEST(same_bytes(a.p.torque, b.p.torque));
+  BOOST_TEST(same_bytes(a.p.radius, b.p.radius));
+  BOOST_TEST(same_bytes(a.p.mass, b.p.mass));
+  BOOST_TEST(same_bytes(a.p.inv_mass, b.p.inv_mass));
+  BOOST_TEST(same_bytes(a.p.inv_inertia, b.p.inv_inertia));
+  BOOST_TEST(same_bytes(a.p.id, b.p.id));
+  BOOST_TEST(same_bytes(a.p.type, b.p.type));
+  BOOST_TEST(same_bytes(a.p.image, b.p.image));
+  for (int which = 0; which < 2; ++which) {
+    const auto& ba = which ? a.pairs.large : a.pairs.small;
+    const auto& bb = which ? b.pairs.large : b.pairs.small;
+    BOOST_TEST(same_bytes(ba.pairs, bb.pairs));
+    BOOST_REQUIRE(ba.state.size() == bb.state.size());
+    bool states = true;
+    for (std::size_t k = 0; k < ba.state.size(); ++k)
+      states = states && std::memcmp(&ba.state[k].overlap, &bb.state[k].overlap, sizeof(double)) == 0 &&
+               std::memcmp(&ba.state[k].fn, &bb.state[k].fn, sizeof(double)) == 0 &&
+               std::memcmp(ba.state[k].zeta.data(), bb.state[k].zeta.data(), D * sizeof(double)) == 0;
+    BOOST_TEST(states);
+  }
+  BOOST_TEST(a.steps == b.steps);
+  BOOST_TEST(std::memcmp(&a.time, &b.time, sizeof(double)) == 0);
+  BOOST_TEST(a.reorders == b.reorders);
+  BOOST_TEST(a.rebuilds() == b.rebuilds());
+  // Everything else, private arrays included: the saved archives agree byte for byte.
+  ArchiveWriter wa, wb;
+  a.save(wa);
+  b.save(wb);
+  BOOST_TEST((wa.bytes() == wb.bytes()));
+}
+
+template <class T>
+std::vector<T> column(const Table& t, std::size_t c) {
+  std::vector<T> out;
+  for (const auto& row : t.rows) out.push_back(row.at(c));
+  return out;
+}
+
+// The summary without the fields that depend on the wall clock or on the
+// interruption itself.
+nlohmann::json comparable(nlohmann::json js) {
+  js.erase("wall_seconds");
+  js.erase("particle_steps_per_second");
+  js.erase("resumed_at_steps");
+  js["preparation"].erase("settle_wall_seconds");
+  return js;
+}
+
+bool identical_tables(const RunOutput& a, const RunOutput& b) {
+  if (a.tables.size() != b.tables.size()) return false;
+  for (std::size_t k = 0; k < a.tables.size(); ++k) {
+    const auto& ta = a.tables[k].table;
+    const auto& tb = b.tables[k].table;
+    if (a.tables[k].name != b.tables[k].name || ta.columns != tb.columns || ta.rows.size() != tb.rows.size())
+      return false;
+    for (std::size_t r = 0; r < ta.rows.size(); ++r)
+      if (!same_bytes(ta.rows[r], tb.rows[r])) return false;  // bitwise, NaN included
+  }
+  return true;
+}
+
+template <int D>
+SceneDescription small_bed() {
+  SceneDescription s;
+  s.source = "small_bed.toml";
+  s.dimension = D;
+  s.slope_deg = 25;
+  s.incline.length = D == 2 ? 24 : 8;
+  s.incline.width = 8;
+  s.incline.thickness = 8 * s.beads.diameter;
+  s.tracers.size_ratio = 2.0;
+  s.tracers.count = 1;
+  s.tracers.release = TracerRelease::bottom;
+  s.run.duration = 0.06;
+  s.run.sample_interval = 0.005;
+  s.run.checkpoint_interval = 0.02;
+  return s;
+}
+
+struct Interrupted {};
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_continues_bitwise, T, Dims) {
+  constexpr int D = T::value;
+  const int steps = 3000;
+  auto straight = periodic_gas<D>(7);
+  std::size_t large_pairs = 0;
+  for (int k = 0; k < steps; ++k) {
+    straight.step();
+    large_pairs = std::max(large_pairs, straight.pairs.large.pairs.size());
+  }
+
+  auto first = periodic_gas<D>(7);
+  for (int k = 0; k < steps / 2; ++k) first.step();
+  ArchiveWriter ar;
+  first.save(ar);
+  const ByteBuffer saved = ar.take();
+  System<D> resumed;  // fresh: no contact model, box or skin set
+  ArchiveReader in(saved);
+  resumed.restore(in);
+  BOOST_TEST(in.at_end());
+  require_identical<D>(first, resumed);  // the restore itself is exact
+  for (int k = 0; k < steps / 2; ++k) resumed.step();
+
+  BOOST_TEST(straight.reorders > 5);  // the schedule of reorders crossed the checkpoint
+  BOOST_TEST(large_pairs > 0);  // the large-bead block took part
+  std::size_t in_contact = 0;
+  for (const auto& st : straight.pairs.small.state) in_contact += st.overlap > 0 && st.zeta.squaredNorm() > 0;
+  BOOST_TEST(in_contact > 10);  // tangential history is part of the state compared
+  BOOST_TEST_MESSAGE("D=" << D << " checkpoint " << saved.size() << " bytes, " << straight.p.size() << " beads, "
+                          << straight.reorders << " reorders, " << in_contact << " frictional contacts");
+  require_identical<D>(straight, resumed);
+}
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(bad_archives_are_refused, T, Dims) {
+  constexpr int D = T::value;
+  auto sys = periodic_gas<D>(3);
+  for (int k = 0; k < 100; ++k) sys.step();
+  ArchiveWriter ar;
+  sys.save(ar);
+  const ByteBuffer saved = ar.take();
+  // Truncated anywhere: an ArchiveError, never a crash or a silent half-state.
+  for (const double cut : {0.0, 0.001, 0.3, 0.7, 0.999}) {
+    const ByteBuffer part(saved.begin(), saved.begin() + std::ptrdiff_t(cut * double(saved.size())));
+    System<D> fresh;
+    ArchiveReader in(part);
+    BOOST_CHECK_THROW(fresh.restore(in), ArchiveError);
+  }
+  // Another engine type (no friction) refuses the state.
+  DemSystem<D, ConstantCollisionTime, false> frictionless;
+  ArchiveReader in(saved);
+  BOOST_CHECK_THROW(frictionless.restore(in), ArchiveError);
+}
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(resumed_incline_equals_uninterrupted, T, Dims) {
+  constexpr int D = T::value;
+  const SceneDescription s = small_bed<D>();
+  // The uninterrupted run, without checkpoint hooks.
+  const RunOutput straight = run_incline(s, {});
+
+  // The same run, checkpointing and "killed" just after its second mid-flow checkpoint.
+  std::vector<Checkpoint> checkpoints;
+  RunHooks hooks;
+  hooks.checkpoint = [&](const Checkpoint& c) {
+    checkpoints.push_back(c);
+    if (checkpoints.size() == 3) throw Interrupted{};
+  };
+  BOOST_CHECK_THROW(run_incline(s, hooks), Interrupted);
+  BOOST_REQUIRE(checkpoints.size() == 3);
+  BOOST_TEST(checkpoints[0].step == 0u);  // at the start of the flow
+  BOOST_TEST(checkpoints[2].step == 2 * std::uint64_t(std::llround(0.02 / s.time_step())));
+  BOOST_TEST(checkpoints[2].total_steps == std::uint64_t(std::llround(s.run.duration / s.time_step())));
+
+  // Resumed (changing only keys that may change), and resumed again from
+  // one of its own checkpoints: both give the uninterrupted results.
+  SceneDescription again = s;
+  again.run.progress_interval = 7;
+  std::vector<Checkpoint> later;
+  RunHooks hooks2;
+  hooks2.checkpoint = [&](const Checkpoint& c) { later.push_back(c); };
+  const RunOutput resumed = run_incline(again, hooks2, checkpoints[1].state);
+  BOOST_REQUIRE(!later.empty());
+  BOOST_TEST(later.front().step == checkpoints[2].step);  // the schedule goes on where it was
+  const RunOutput resumed_twice = run_incline(s, {}, later.front().state);
+
+  BOOST_TEST_MESSAGE("D=" << D << " checkpoint " << checkpoints[2].state.size() << " bytes at step "
+                          << checkpoints[2].step);
+  BOOST_TEST(comparable(resumed.summary) == comparable(straight.summary));
+  BOOST_TEST(comparable(resumed_twice.summary) == comparable(straight.summary));
+  BOOST_TEST(identical_tables(resumed, straight));
+  BOOST_TEST(identical_tables(resumed_twice, straight));
+  BOOST_TEST(resumed.summary["resumed_at_steps"] == nlohmann::json::array({checkpoints[1].step}));
+  BOOST_TEST(resumed_twice.summary["resumed_at_steps"].size() == 2u);
+  BOOST_TEST(straight.summary["resumed_at_steps"].empty());
+  // The preparation's record is carried over, its wall time included.
+  BOOST_TEST(resumed.summary["preparation"] == resumed_twice.summary["preparation"]);
+}
+
+BOOST_AUTO_TEST_CASE(resume_with_another_scene_is_refused) {
+  const SceneDescription s = small_bed<2>();
+  std::vector<Checkpoint> checkpoints;
+  RunHooks hooks;
+  hooks.checkpoint = [&](const Checkpoint& c) {
+    checkpoints.push_back(c);
+    throw Interrupted{};
+  };
+  BOOST_CHECK_THROW(run_incline(s, hooks), Interrupted);
+  BOOST_REQUIRE(checkpoints.size() == 1u);
+  const auto refused_key = [&](SceneDescription changed) -> std::string {
+    try {
+      run_incline(changed, {}, checkpoints[0].state);
+    } catch (const InputError& e) {
+      BOOST_TEST_MESSAGE(e.what());
+      return e.key;
+    }
+    return "(accepted)";
+  };
+  SceneDescription other = s;
+  other.slope_deg = 26;
+  BOOST_TEST(refused_key(other) == "scene.slope_deg");
+  other = s;
+  other.run.duration = 0.08;
+  BOOST_TEST(refused_key(other) == "run.duration");
+  other = s;
+  other.contact.restitution = 0.8;
+  other.run.seed = 9;
+  BOOST_TEST(refused_key(other) == "contact.restitution");  // the first in schema order
+  // A 3D scene given a 2D checkpoint: refused on the scene, before any state is read.
+  other = s;
+  other.dimension = 3;
+  BOOST_TEST(refused_key(other) == "scene.dimension");
+}
+
+BOOST_AUTO_TEST_CASE(checkpoint_files_detect_damage) {
+  const SceneDescription s = small_bed<2>();
+  std::vector<Checkpoint> checkpoints;
+  RunHooks hooks;
+  hooks.checkpoint = [&](const Checkpoint& c) {
+    checkpoints.push_back(c);
+    throw Interrupted{};
+  };
+  BOOST_CHECK_THROW(run_incline(s, hooks), Interrupted);
+  BOOST_REQUIRE(checkpoints.size() == 1u);
+  const auto dir = std::filesystem::temp_directory_path() / "granseg_test_checkpoint";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "checkpoint.bin").string();
+  const nlohmann::json driver = {{"snapshots", nlohmann::json::array({{0.0, "snapshots/state_000000.vtp"}})}};
+  write_checkpoint_file(path, checkpoints[0].state, driver);
+  BOOST_TEST(!std::filesystem::exists(path + ".tmp"));
+
+  const CheckpointFile back = read_checkpoint_file(path);
+  BOOST_TEST((back.archive == checkpoints[0].state));
+  BOOST_TEST(back.driver == driver);
+  BOOST_TEST(back.header.dimension == 2);
+  BOOST_TEST(back.header.flow_step == 0u);
+
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto refused_because = [&](const std::string& content) -> std::string {
+    const std::string bad = (dir / "bad.bin").string();
+    std::ofstream(bad, std::ios::binary) << content;
+    try {
+      read_checkpoint_file(bad);
+    } catch (const InputError& e) {
+      BOOST_TEST_MESSAGE(e.what());
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  const auto mentions = [](const std::string& message, const std::string& word) {
+    return message.find(word) != std::string::npos;
+  };
+  BOOST_TEST(mentions(refused_because(bytes.substr(0, bytes.size() / 2)), "truncated"));
+  BOOST_TEST(mentions(refused_because(bytes.substr(0, bytes.size() - 1)), "truncated"));
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x10;
+  BOOST_TEST(mentions(refused_because(flipped), "corrupt"));
+  BOOST_TEST(mentions(refused_because("hello, world\n"), "not a granseg checkpoint"));
+  BOOST_TEST(mentions(refused_because(""), "not a granseg checkpoint"));
+  std::filesystem::remove_all(dir);
+}
