@@ -155,3 +155,22 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(reordering_beads_changes_nothing, T, Dims) {
   BOOST_TEST_MESSAGE("D=" << D << " reorders " << b.reorders << ", worst difference " << worst);
   BOOST_TEST(worst < 1e-9);
 }
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(health_check_names_the_broken_bead_or_pair, T, Dims) {
+  constexpr int D = T::value;
+  auto sys = periodic_gas<D>(17, 0.1);
+  for (int k = 0; k < 100; ++k) sys.step();
+  BOOST_TEST(sys.health_check().empty());
+  // A deep overlap: put bead 1 nearly on top of bead 0 and evaluate forces.
+  auto deep = periodic_gas<D>(17, 0.1);
+  deep.p.x[1] = deep.p.x[0];
+  deep.p.x[1][0] += 0.5 * deep.p.radius[0];
+  deep.reset();
+  deep.step();
+  const std::string overlap = deep.health_check();
+  BOOST_TEST(overlap.find("beads id 1 and 2") != std::string::npos, overlap);
+  // A non-finite velocity.
+  sys.p.v[5][0] = std::numeric_limits<double>::quiet_NaN();
+  const std::string nan = sys.health_check();
+  BOOST_TEST(nan.find("bead id 6") != std::string::npos, nan);
+}

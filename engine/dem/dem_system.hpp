@@ -139,6 +139,27 @@ class DemSystem {
     time += dt;
   }
 
+  // A diagnostic naming the first bead or pair whose state shows the run has
+  // gone wrong (a non-finite position or velocity, or an overlap above a
+  // quarter of the smaller radius, far beyond the ~1% of a sound soft-sphere
+  // run); empty when healthy. Cheap enough for every sample.
+  std::string health_check() const {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!p.x[i].allFinite() || !p.v[i].allFinite())
+        return "bead id " + std::to_string(p.id[i]) + " has a non-finite position or velocity";
+    for (const auto* block : {&pairs.small, &pairs.large})
+      for (std::size_t m = 0; m < block->pairs.size(); ++m) {
+        const auto& pr = block->pairs[m];
+        const double limit = 0.25 * std::min(p.radius[pr.i], p.radius[pr.j]);
+        if (block->state[m].overlap > limit)
+          return "beads id " + std::to_string(p.id[pr.i]) + " and " + std::to_string(p.id[pr.j]) + " overlap by " +
+                 std::to_string(block->state[m].overlap / limit * 25.0) +
+                 "% of the smaller radius (limit 25%): the contacts are too soft for these impacts "
+                 "(shorten contact.collision_time) or the run has gone unstable";
+      }
+    return {};
+  }
+
   double kinetic_energy() const {
     double e = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {

@@ -7,6 +7,8 @@
 #include <random>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "io/checkpoint.hpp"
 #include "io/input_error.hpp"
 #include "observables/series_analysis.hpp"
@@ -455,6 +457,8 @@ namespace {
 
 template <class Sys>
 void Incline<Sys>::sample() {
+  if (const std::string problem = sys_.health_check(); !problem.empty())
+    throw std::runtime_error(fmt::format("flow step {} (t = {:.6g} s): {}", sys_.steps, sys_.time, problem));
   refresh_tracers();
   const auto& p = sys_.p;
   auto& fs = flow_.samples;
