@@ -270,7 +270,7 @@ int main(int argc, char** argv) {
   std::string scene_path, out_dir, data_path, bench_name, bench_out = "results/bench";
   std::vector<std::string> sets;
   RunOptions run_options;
-  std::uint64_t bench_steps = 2000;
+  std::uint64_t bench_steps = 5000;
 
   auto* run = app.add_subcommand("run", "run a scene and write its results");
   run->add_option("scene", scene_path, "scene file (TOML)")->required();
