@@ -6,6 +6,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "dims.hpp"
+#include "small_bed.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -142,19 +143,9 @@ bool identical_tables(const RunOutput& a, const RunOutput& b) {
 }
 
 template <int D>
-SceneDescription small_bed() {
-  SceneDescription s;
-  s.source = "small_bed.toml";
-  s.dimension = D;
-  s.slope_deg = 25;
-  s.incline.length = D == 2 ? 24 : 8;
-  s.incline.width = 8;
-  s.incline.thickness = 8 * s.beads.diameter;
-  s.tracers.size_ratio = 2.0;
-  s.tracers.count = 1;
-  s.tracers.release = TracerRelease::bottom;
+SceneDescription checkpointed_bed() {
+  SceneDescription s = small_bed<D>();
   s.run.duration = 0.06;
-  s.run.sample_interval = 0.005;
   s.run.checkpoint_interval = 0.02;
   return s;
 }
@@ -217,7 +208,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(bad_archives_are_refused, T, Dims) {
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(resumed_incline_equals_uninterrupted, T, Dims) {
   constexpr int D = T::value;
-  const SceneDescription s = small_bed<D>();
+  const SceneDescription s = checkpointed_bed<D>();
   // The uninterrupted run, without checkpoint hooks.
   const RunOutput straight = run_incline(s, {});
 
@@ -260,7 +251,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(resumed_incline_equals_uninterrupted, T, Dims) {
 }
 
 BOOST_AUTO_TEST_CASE(resume_with_another_scene_is_refused) {
-  const SceneDescription s = small_bed<2>();
+  const SceneDescription s = checkpointed_bed<2>();
   std::vector<Checkpoint> checkpoints;
   RunHooks hooks;
   hooks.checkpoint = [&](const Checkpoint& c) {
@@ -295,7 +286,7 @@ BOOST_AUTO_TEST_CASE(resume_with_another_scene_is_refused) {
 }
 
 BOOST_AUTO_TEST_CASE(checkpoint_files_detect_damage) {
-  const SceneDescription s = small_bed<2>();
+  const SceneDescription s = checkpointed_bed<2>();
   std::vector<Checkpoint> checkpoints;
   RunHooks hooks;
   hooks.checkpoint = [&](const Checkpoint& c) {

@@ -5,6 +5,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "dims.hpp"
+#include "small_bed.hpp"
 #include <cmath>
 #include <filesystem>
 
@@ -14,25 +15,6 @@
 #include "scene/incline.hpp"
 
 using namespace granseg;
-
-namespace {
-
-template <int D>
-SceneDescription small_bed(double slope) {
-  SceneDescription s;
-  s.dimension = D;
-  s.slope_deg = slope;
-  s.incline.length = D == 2 ? 24 : 8;
-  s.incline.width = 8;
-  s.incline.thickness = 8 * s.beads.diameter;
-  s.tracers.size_ratio = 2.0;
-  s.tracers.count = 1;
-  s.tracers.release = TracerRelease::bottom;
-  s.run.duration = 0.15;
-  s.run.sample_interval = 0.005;
-  return s;
-}
-}  // namespace
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(base_bed_and_flow_are_consistent, T, Dims) {
   constexpr int D = T::value;
