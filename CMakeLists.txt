@@ -18,6 +18,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(Boost REQUIRED COMPONENTS unit_test_framework)
+find_package(OpenMP REQUIRED)
 
 # Revision and compiler recorded in every summary.json.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

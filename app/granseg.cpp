@@ -227,7 +227,7 @@ int prepare_command(const std::string& scene_path, const std::string& data_path,
 // The thin 3D incline from a settled start, timed over `steps` steps after a
 // warm-up. The settled state is kept as a LAMMPS data file so that the
 // LAMMPS side (bench/run_lammps.sh) runs the very same beads.
-int bench_command(const std::string& name, const std::string& out_dir, std::uint64_t steps) {
+int bench_command(const std::string& name, const std::string& out_dir, std::uint64_t steps, int threads) {
   const fs::path scene_path = fs::path(GRANSEG_SOURCE_DIR) / "experiments" / "bench" / (name + ".toml");
   if (!fs::exists(scene_path))
     throw InputError(scene_path.string(), "", "no such benchmark '" + name + "' (known: incline3d-thin)");
@@ -244,6 +244,7 @@ int bench_command(const std::string& name, const std::string& out_dir, std::uint
   scene.initial.lammps_data = data_path;
   scene.initial.frozen_types = {2};
   scene.initial.tracer_types = {3};
+  scene.run.threads = threads;
   const FlowTiming t = time_incline_flow(scene, 200, steps);
   nlohmann::json js{{"code", "granseg"},
                     {"case", name},
@@ -252,11 +253,11 @@ int bench_command(const std::string& name, const std::string& out_dir, std::uint
                     {"loop_seconds", t.seconds},
                     {"particle_steps_per_second", t.particle_steps_per_second},
                     {"neighbour_rebuilds", t.rebuilds},
-                    {"threads", 1},
+                    {"threads", threads},
                     {"data_file", data_path},
                     {"git_revision", build_info::git_revision},
                     {"compiler", build_info::compiler}};
-  write_json((fs::path(out_dir) / (name + "-granseg.json")).string(), js);
+  write_json((fs::path(out_dir) / (name + (threads > 1 ? "-granseg-" + std::to_string(threads) + "threads" : std::string("-granseg")) + ".json")).string(), js);
   std::cout << js.dump() << "\n";
   return 0;
 }
@@ -271,6 +272,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   RunOptions run_options;
   std::uint64_t bench_steps = 5000;
+  int bench_threads = 1;
 
   auto* run = app.add_subcommand("run", "run a scene and write its results");
   run->add_option("scene", scene_path, "scene file (TOML)")->required();
@@ -300,6 +302,7 @@ int main(int argc, char** argv) {
   bench->add_option("case", bench_name, "benchmark: incline3d-thin")->required();
   bench->add_option("--out", bench_out, "where the settled state and the figures go");
   bench->add_option("--steps", bench_steps, "timed steps");
+  bench->add_option("--threads", bench_threads, "threads of the DEM step")->check(CLI::Range(1, 64));
 
   app.add_subcommand("keys", "list every scene key with its default, range and meaning");
 
@@ -311,7 +314,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_command(scene_path, out_dir, sets, run_options);
     if (*prepare) return prepare_command(scene_path, data_path, sets);
-    if (*bench) return bench_command(bench_name, bench_out, bench_steps);
+    if (*bench) return bench_command(bench_name, bench_out, bench_steps, bench_threads);
     std::cout << scene_schema_markdown();
     return 0;
   } catch (const StopRequested& stop) {

@@ -174,3 +174,28 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(health_check_names_the_broken_bead_or_pair, T, Dim
   const std::string nan = sys.health_check();
   BOOST_TEST(nan.find("bead id 6") != std::string::npos, nan);
 }
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(two_threads_agree_with_one_to_round_off, T, Dims) {
+  constexpr int D = T::value;
+  // Threads own ranges of beads; forces on beads of another range are
+  // spilled and added after the join in a fixed order. So two threads repeat
+  // themselves bit for bit, and differ from one thread only by the order of
+  // force sums (round-off), with momentum still conserved.
+  auto one = periodic_gas<D>(21, 0.1);
+  auto two = periodic_gas<D>(21, 0.1);
+  auto again = periodic_gas<D>(21, 0.1);
+  two.threads = again.threads = 2;
+  const auto p0 = momentum<D>(two);
+  for (int k = 0; k < 3000; ++k) one.step(), two.step(), again.step();
+  double worst = 0, repeat = 0;
+  for (std::size_t i = 0; i < one.p.size(); ++i) {
+    worst = std::max(worst, (one.unwrapped(i) - two.unwrapped(i)).norm());
+    repeat = std::max(repeat, (two.unwrapped(i) - again.unwrapped(i)).norm());
+  }
+  BOOST_TEST_MESSAGE("D=" << D << " one vs two threads " << worst << ", two vs two " << repeat);
+  BOOST_TEST(repeat == 0.0);
+  BOOST_TEST(worst < 1e-9);
+  double scale = 0;
+  for (std::size_t i = 0; i < two.p.size(); ++i) scale += two.p.mass[i] * two.p.v[i].norm();
+  BOOST_TEST((momentum<D>(two) - p0).norm() / scale < 1e-13);
+}

@@ -30,6 +30,8 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+
+#include <omp.h>
 #include <vector>
 
 #include "contact/contact_law.hpp"
@@ -77,6 +79,7 @@ class DemSystem {
   Vec gravity = Vec::Zero();
   // The incline's sticky plane: a flowing bead touching z = 0 freezes.
   bool sticky_plane = false;
+  int threads = 1;  // of the step; results differ between counts at round-off
 
   // Beads are reordered along a Morton curve every this many list builds, so
   // that neighbours in space are neighbours in memory (0: never). Whoever
@@ -106,7 +109,9 @@ class DemSystem {
     bool need_rebuild = false;
     const double max_disp2 = 0.25 * pairs.skin * pairs.skin;
     constexpr int vz = Dim<D>::vertical;
-    for (std::size_t i = 0, n = p.size(); i < n; ++i) {
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static) reduction(|| : need_rebuild)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
       const double im = p.inv_mass[i];
       if (im == 0.0) {  // wall beads are static here
         vp_[i] = p.v[i];
@@ -129,7 +134,8 @@ class DemSystem {
     }
     if (need_rebuild) rebuild();
     compute_forces();
-    for (std::size_t i = 0, n = p.size(); i < n; ++i) {
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
       const double im = p.inv_mass[i];
       if (im == 0.0) continue;
       p.v[i] += h * (p.f[i] * im + gravity);
@@ -212,13 +218,22 @@ class DemSystem {
     }
     if (!ok) throw ArchiveError("inconsistent DEM state in the checkpoint (array sizes or pair indices)");
     pairs.images.set(box);
-    impulses_.clear();
+    workspaces_.clear();
   }
 
  private:
   std::vector<Vec> vp_;      // predicted velocities, used by the dashpot only
   std::vector<Vec> x_built_;
-  std::vector<std::pair<std::uint32_t, Vec>> impulses_;  // entry/exit corrections of this step (empty between steps)
+  struct Spill {
+    std::uint32_t j;
+    Vec f;
+    AngVec torque;
+  };
+  struct Workspace {  // one per thread; empty between steps
+    std::vector<std::pair<std::uint32_t, Vec>> impulses;  // entry/exit corrections of this step
+    std::vector<Spill> spill;                             // forces on beads another thread owns
+  };
+  std::vector<Workspace> workspaces_;
 
   static constexpr int normal_model_code() { return std::is_same_v<Normal, ConstantCollisionTime> ? 0 : 1; }
 
@@ -281,16 +296,19 @@ class DemSystem {
     ++reorders;
   }
 
-  // Pairs are sorted by i: bead i's data is loaded once per run of its pairs
-  // and its force accumulated in registers.
+  // Pairs [m_begin, m_end) of a block. They are sorted by i: bead i's data is
+  // loaded once per run of its pairs and its force accumulated in registers.
+  // Forces on beads at or above own_end belong to another thread: they go to
+  // ws.spill and are added after the threads join.
   template <class Block>
-  void block_forces(Block& block, bool correct_crossings) {
+  void block_forces(Block& block, bool correct_crossings, std::size_t m_begin, std::size_t m_end,
+                    std::size_t own_end, Workspace& ws) {
     const auto& shift = pairs.images.shift;
     const double h = 0.5 * dt;
     const double mu = friction;
     const double ratio = stiffness_ratio;
-    const std::size_t count = block.pairs.size();
-    for (std::size_t m = 0; m < count;) {
+    const std::size_t count = m_end;
+    for (std::size_t m = m_begin; m < count;) {
       const std::uint32_t i = block.pairs[m].i;
       // p.v is not written in this loop (impulses are deferred), so i's
       // velocities can be held for the whole run.
@@ -317,8 +335,8 @@ class DemSystem {
               const SpringDashpot sd = normal(1.0 / (imi + imj));
               const double fc = -sd.c * (vpi - vp_[j]).dot(n);  // force at the crossing (spring is zero)
               const double J = s * h * (st.fn + fc) - h * st.fn;     // impulse correction
-              impulses_.push_back({i, (J * imi) * n});
-              impulses_.push_back({j, (-J * imj) * n});
+              ws.impulses.push_back({i, (J * imi) * n});
+              ws.impulses.push_back({j, (-J * imj) * n});
             }
             st = State{};
           }
@@ -335,12 +353,13 @@ class DemSystem {
         if (st.overlap <= 0.0 && correct_crossings) {  // contact began during this step
           const double in_contact = vn < 0.0 ? std::min(1.0, delta / (-vn * dt)) : 1.0;
           const double J = h * (in_contact * (fn - sd.c * vn) - fn);
-          impulses_.push_back({i, (J * imi) * n});
-          impulses_.push_back({j, (-J * imj) * n});
+          ws.impulses.push_back({i, (J * imi) * n});
+          ws.impulses.push_back({j, (-J * imj) * n});
         }
         st.overlap = delta;
         st.fn = fn;
         Vec force = fn * n;
+        AngVec tj = Dim<D>::ang_zero();
         if constexpr (Friction) {
           // zeta integrates the half-step (midpoint) sliding velocity, like a
           // position in Verlet: second order. The predicted velocity would make
@@ -352,26 +371,71 @@ class DemSystem {
           force += ft;
           const AngVec tq = -Dim<D>::cross(n, ft);
           ti += ri * tq;
-          p.torque[j] += p.radius[j] * tq;
+          tj = p.radius[j] * tq;
         }
         fi += force;
-        p.f[j] -= force;
+        if (j < own_end) {
+          p.f[j] -= force;
+          if constexpr (Friction) p.torque[j] += tj;
+        } else {
+          ws.spill.push_back({j, -force, tj});
+        }
       }
       p.f[i] += fi;
       if constexpr (Friction) p.torque[i] += ti;
     }
   }
 
+  void zero_forces(std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      p.f[i].setZero();
+      if constexpr (Friction) p.torque[i] = Dim<D>::ang_zero();
+    }
+  }
+
+  // Threads own contiguous ranges of beads, cut where the small block's pairs
+  // divide evenly; each evaluates the pairs whose i it owns. After the join,
+  // spilled forces, the large block and the crossing impulses are applied in a
+  // fixed order, so a run is reproducible for a given thread count.
   void compute_forces(bool correct_crossings = true) {
-    for (auto& f : p.f) f.setZero();
-    if constexpr (Friction)
-      for (auto& t : p.torque) t = Dim<D>::ang_zero();
-    block_forces(pairs.small, correct_crossings);
-    block_forces(pairs.large, correct_crossings);
+    const std::size_t n = p.size();
+    auto& small = pairs.small;
+    const std::size_t m_small = small.pairs.size();
+    const int T = threads > 1 && m_small > 64 * std::size_t(threads) ? threads : 1;
+    if (workspaces_.size() < std::size_t(T)) workspaces_.resize(T);
+    if (T == 1) {
+      zero_forces(0, n);
+      block_forces(small, correct_crossings, 0, m_small, n, workspaces_[0]);
+    } else {
+      std::vector<std::size_t> own(T + 1), first(T + 1);
+      own[0] = 0, own[T] = n, first[0] = 0, first[T] = m_small;
+      for (int t = 1; t < T; ++t) {
+        own[t] = std::max<std::size_t>(own[t - 1], small.pairs[t * m_small / T].i);
+        first[t] = std::lower_bound(small.pairs.begin(), small.pairs.end(), own[t],
+                                    [](const auto& pr, std::size_t i) { return pr.i < i; }) -
+                   small.pairs.begin();
+      }
+#pragma omp parallel num_threads(T)
+      {
+        const int t = omp_get_thread_num();
+        zero_forces(own[t], own[t + 1]);
+        block_forces(small, correct_crossings, first[t], first[t + 1], own[t + 1], workspaces_[t]);
+      }
+    }
+    for (int t = 0; t < T; ++t) {
+      for (const auto& sp : workspaces_[t].spill) {
+        p.f[sp.j] += sp.f;
+        if constexpr (Friction) p.torque[sp.j] += sp.torque;
+      }
+      workspaces_[t].spill.clear();
+    }
+    block_forces(pairs.large, correct_crossings, 0, pairs.large.pairs.size(), n, workspaces_[0]);
     // Crossing corrections are applied after the loop so that every pair saw
     // the same half-step velocities.
-    for (const auto& [i, dv] : impulses_) p.v[i] += dv;
-    impulses_.clear();
+    for (int t = 0; t < T; ++t) {
+      for (const auto& [i, dv] : workspaces_[t].impulses) p.v[i] += dv;
+      workspaces_[t].impulses.clear();
+    }
   }
 };
 

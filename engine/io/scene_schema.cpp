@@ -200,6 +200,8 @@ std::vector<SchemaKey> make_schema() {
            right_open(0, inf),
            "flow checkpoint for --resume: at the start of the flow, then at the first sample after every this "
            "[s] of flow; 0 = none"),
+      integer("run.threads", [](auto& s) -> auto& { return s.run.threads; }, closed(1, 64),
+              "threads of the DEM step; a run is reproducible for a given count, and counts differ at round-off"),
 
       text("initial.lammps_data", KeyType::path, [](auto& s) -> auto& { return s.initial.lammps_data; },
            "start from this LAMMPS data file (atom_style sphere); empty = build the scene"),

@@ -90,6 +90,7 @@ struct RunParams {
   // Checkpoint (for --resume) at the start of the flow and then at the first
   // sample after every this many simulated seconds of flow [s]; 0 = none.
   double checkpoint_interval = 0.1;
+  int threads = 1;               // threads of the DEM step (results depend on it at round-off)
 };
 
 struct InitialParams {

@@ -48,6 +48,7 @@ void configure_contact(Sys& sys, const SceneDescription& s) {
   sys.stiffness_ratio = s.stiffness_ratio();
   sys.dt = s.time_step();
   sys.set_skin(s.integration.skin * s.beads.diameter);
+  sys.threads = s.run.threads;
 }
 
 }  // namespace granseg
