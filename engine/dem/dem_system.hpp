@@ -30,8 +30,6 @@
 #include <string>
 #include <type_traits>
 #include <utility>
-
-#include <omp.h>
 #include <vector>
 
 #include "contact/contact_law.hpp"
@@ -415,9 +413,10 @@ class DemSystem {
                                     [](const auto& pr, std::size_t i) { return pr.i < i; }) -
                    small.pairs.begin();
       }
-#pragma omp parallel num_threads(T)
-      {
-        const int t = omp_get_thread_num();
+      // One range per iteration: correct whatever number of threads the
+      // runtime grants.
+#pragma omp parallel for num_threads(T) schedule(static, 1)
+      for (int t = 0; t < T; ++t) {
         zero_forces(own[t], own[t + 1]);
         block_forces(small, correct_crossings, first[t], first[t + 1], own[t + 1], workspaces_[t]);
       }
