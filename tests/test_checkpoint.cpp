@@ -152,6 +152,20 @@ SceneDescription checkpointed_bed() {
 
 struct Interrupted {};
 
+// Runs s until its first checkpoint (taken at the start of the flow) and
+// stops there, as a kill would.
+Checkpoint first_checkpoint(const SceneDescription& s) {
+  std::vector<Checkpoint> checkpoints;
+  RunHooks hooks;
+  hooks.checkpoint = [&](const Checkpoint& c) {
+    checkpoints.push_back(c);
+    throw Interrupted{};
+  };
+  BOOST_CHECK_THROW(run_incline(s, hooks), Interrupted);
+  BOOST_REQUIRE(checkpoints.size() == 1u);
+  return checkpoints[0];
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_continues_bitwise, T, Dims) {
@@ -252,14 +266,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(resumed_incline_equals_uninterrupted, T, Dims) {
 
 BOOST_AUTO_TEST_CASE(resume_with_another_scene_is_refused) {
   const SceneDescription s = checkpointed_bed<2>();
-  std::vector<Checkpoint> checkpoints;
-  RunHooks hooks;
-  hooks.checkpoint = [&](const Checkpoint& c) {
-    checkpoints.push_back(c);
-    throw Interrupted{};
-  };
-  BOOST_CHECK_THROW(run_incline(s, hooks), Interrupted);
-  BOOST_REQUIRE(checkpoints.size() == 1u);
+  const std::vector<Checkpoint> checkpoints{first_checkpoint(s)};
   const auto refused_key = [&](SceneDescription changed) -> std::string {
     try {
       run_incline(changed, {}, checkpoints[0].state);
@@ -287,14 +294,7 @@ BOOST_AUTO_TEST_CASE(resume_with_another_scene_is_refused) {
 
 BOOST_AUTO_TEST_CASE(checkpoint_files_detect_damage) {
   const SceneDescription s = checkpointed_bed<2>();
-  std::vector<Checkpoint> checkpoints;
-  RunHooks hooks;
-  hooks.checkpoint = [&](const Checkpoint& c) {
-    checkpoints.push_back(c);
-    throw Interrupted{};
-  };
-  BOOST_CHECK_THROW(run_incline(s, hooks), Interrupted);
-  BOOST_REQUIRE(checkpoints.size() == 1u);
+  const std::vector<Checkpoint> checkpoints{first_checkpoint(s)};
   const auto dir = std::filesystem::temp_directory_path() / "granseg_test_checkpoint";
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "checkpoint.bin").string();

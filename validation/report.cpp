@@ -19,6 +19,7 @@
 
 #include "granseg/build_info.hpp"
 #include "io/results_files.hpp"
+#include "io/markup.hpp"
 
 extern char** environ;
 
@@ -251,20 +252,6 @@ std::string markdown(const TierResult& r, const ReportOutcome& fig, const Report
   return md.str();
 }
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
-    }
-  }
-  return out;
-}
-
 std::string base64(const std::string& bytes) {
   static const char* abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
@@ -284,7 +271,7 @@ std::string base64(const std::string& bytes) {
 }
 
 std::string html(const TierResult& r, const ReportOutcome& fig, const ReportOptions& opt) {
-  auto e = html_escape;
+  auto e = [](const std::string& text) { return markup_escape(text); };
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>granseg validation: "
     << to_string(r.tier) << " tier</title>\n"

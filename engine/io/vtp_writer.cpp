@@ -11,23 +11,10 @@
 #include <fmt/format.h>
 
 #include "io/atomic_file.hpp"
+#include "io/markup.hpp"
 
 namespace granseg {
 namespace {
-
-std::string xml_escape(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::size_t value_count(const VtpArray& array) {
   return std::visit(
@@ -63,7 +50,7 @@ void write_polydata(const std::string& path, std::span<const double> xyz, const 
     for (const auto& array : point_data) {
       const bool is_int = std::holds_alternative<std::span<const std::int32_t>>(array.values);
       fmt::print(out, "        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n",
-                 is_int ? "Int32" : "Float64", xml_escape(array.name), array.components);
+                 is_int ? "Int32" : "Float64", markup_escape(array.name), array.components);
       std::visit(
           [&](const auto& values) {
             using Element = typename std::decay_t<decltype(values)>::value_type;
@@ -136,7 +123,7 @@ void PvdCollection::write() const {
                "<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
                "  <Collection>\n");
     for (const auto& [time, file] : entries_)
-      fmt::print(out, "    <DataSet timestep=\"{}\" part=\"0\" file=\"{}\"/>\n", time, xml_escape(file));
+      fmt::print(out, "    <DataSet timestep=\"{}\" part=\"0\" file=\"{}\"/>\n", time, markup_escape(file));
     fmt::print(out,
                "  </Collection>\n"
                "</VTKFile>\n");
