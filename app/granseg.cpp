@@ -2,6 +2,7 @@
 //   granseg run SCENE.toml --out DIR [--set key=value ...] [--overwrite] [--resume]
 //   granseg prepare SCENE.toml --data FILE.data [--set key=value ...]
 //   granseg bench incline3d-thin|tumbler2d|tumbler3d [--out DIR] [--steps N]
+//   granseg pack --dim 2|3 --beads N [--fraction PHI | --jam] --out FILE.vtp [--data FILE.data]
 //   granseg keys
 // Exit status: 0 success, 2 bad input (the message names file, key, range;
 // also a checkpoint that cannot be resumed), 3 stopped by the testing option
@@ -23,6 +24,7 @@
 
 #include "compacity_command.hpp"
 #include "event/edmd_bench.hpp"
+#include "pack_command.hpp"
 #include "sweep_command.hpp"
 #include "granseg/build_info.hpp"
 #include "io/checkpoint.hpp"
@@ -341,6 +343,7 @@ int main(int argc, char** argv) {
   app.add_subcommand("keys", "list every scene key with its default, range and meaning");
   auto* compacity = add_compacity_command(app);
   auto* sweep = add_sweep_command(app);
+  auto* pack = add_pack_command(app);
 
   try {
     app.parse(argc, argv);
@@ -353,6 +356,7 @@ int main(int argc, char** argv) {
     if (*bench) return bench_command(bench_name, bench_out, bench_steps, bench_threads);
     if (*compacity) return run_compacity_command(*compacity);
     if (*sweep) return run_sweep_command(*sweep);
+    if (*pack) return run_pack_command(*pack);
     std::cout << scene_schema_markdown();
     return 0;
   } catch (const StopRequested& stop) {

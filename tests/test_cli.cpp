@@ -3,11 +3,13 @@
 // directory left behind.
 #define BOOST_TEST_MODULE cli
 #include <boost/test/unit_test.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <sys/wait.h>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -270,4 +272,70 @@ BOOST_AUTO_TEST_CASE(sweep_runs_each_case_once_and_resumes) {
               out.string());
   BOOST_TEST(r.status == 2);
   BOOST_TEST(r.output.find("bad_sweep.toml") != std::string::npos);
+}
+
+// `granseg pack`: a jammed bidisperse disk packing written as VTP and LAMMPS
+// data; the data file read back (by hand: this file keeps to the command
+// line) has the 300 disks, no overlaps across the periodic box, and the
+// snapshot as many points.
+BOOST_AUTO_TEST_CASE(pack_writes_a_jammed_packing) {
+  const fs::path vtp = work / "pack.vtp", data = work / "pack.data";
+  fs::remove(vtp), fs::remove(data);
+  const auto r = granseg("pack --dim 2 -n 300 --sizes bidisperse --ratio 1.4 --growth-rate 0.03 --jam-pressure 1e4 "
+                         "--diameter 0.003 --out " + vtp.string() + " --data " + data.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.output);
+  BOOST_TEST(r.output.find("jammed at phi") != std::string::npos, r.output);
+  std::stringstream snapshot;
+  snapshot << std::ifstream(vtp).rdbuf();
+  BOOST_TEST(snapshot.str().find("NumberOfPoints=\"300\"") != std::string::npos);
+  std::ifstream in(data);
+  std::string line;
+  double L = 0;
+  struct Disk { double d, x, y; };
+  std::vector<Disk> disks;
+  while (std::getline(in, line)) {
+    if (line.find("xlo xhi") != std::string::npos) {
+      double lo, hi;
+      std::istringstream(line) >> lo >> hi;
+      L = hi - lo;
+    }
+    if (line.rfind("Atoms", 0) == 0) {
+      std::getline(in, line);  // blank
+      while (std::getline(in, line) && !line.empty()) {
+        std::istringstream row(line);
+        long id, type;
+        double d, density, x, y;
+        row >> id >> type >> d >> density >> x >> y;
+        disks.push_back({d, x, y});
+      }
+    }
+  }
+  BOOST_TEST_REQUIRE(disks.size() == 300u);
+  BOOST_TEST_REQUIRE(L > 0);
+  double solid = 0, worst = 1e9;
+  for (std::size_t i = 0; i < disks.size(); ++i) {
+    solid += 0.25 * 3.141592653589793 * disks[i].d * disks[i].d;
+    for (std::size_t j = i + 1; j < disks.size(); ++j) {
+      double dx = disks[j].x - disks[i].x, dy = disks[j].y - disks[i].y;
+      dx -= L * std::round(dx / L), dy -= L * std::round(dy / L);
+      const double sigma = 0.5 * (disks[i].d + disks[j].d);
+      worst = std::min(worst, (std::hypot(dx, dy) - sigma) / sigma);
+    }
+  }
+  BOOST_TEST(worst > -1e-9);
+  BOOST_TEST(solid / (L * L) > 0.8);  // jammed, not dilute (measured 0.84)
+}
+
+BOOST_AUTO_TEST_CASE(pack_refuses_bad_options) {
+  const fs::path vtp = work / "refused.vtp";
+  fs::remove(vtp);
+  const std::string out = " --out " + vtp.string();
+  check_refused(granseg("pack --fraction 1.5" + out), {"--fraction", "0.999999"}, vtp);
+  check_refused(granseg("pack --sizes uniform" + out), {"--ratio", "(1, 10]"}, vtp);
+  check_refused(granseg("pack -n 20" + out), {"--beads", "at least 52"}, vtp);
+  // Beyond jamming: the run fails (status 1) and writes nothing.
+  const auto r = granseg("pack -n 100 --growth-rate 0.1 --fraction 0.72" + out);
+  BOOST_TEST(r.status == 1, r.output);
+  BOOST_TEST(r.output.find("below the target") != std::string::npos, r.output);
+  BOOST_TEST(!fs::exists(vtp));
 }

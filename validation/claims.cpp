@@ -7,6 +7,7 @@ std::vector<Claim> claims(Tier tier) {
   add_contact_claims(tier, out);
   add_compacity_claims(tier, out);
   add_numerics_claims(tier, out);
+  add_packing_claims(tier, out);
   return out;
 }
 

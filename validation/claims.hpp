@@ -48,6 +48,7 @@ std::vector<Claim> claims(Tier tier);
 void add_contact_claims(Tier tier, std::vector<Claim>& out);
 void add_compacity_claims(Tier tier, std::vector<Claim>& out);
 void add_numerics_claims(Tier tier, std::vector<Claim>& out);
+void add_packing_claims(Tier tier, std::vector<Claim>& out);
 
 const char* to_string(Tier tier);
 

@@ -51,6 +51,7 @@
 #include "core/dim.hpp"
 #include "core/particles.hpp"
 #include "event/calendar.hpp"
+#include "event/cell_grid.hpp"
 #include "event/flight.hpp"
 
 namespace granseg {
@@ -91,7 +92,6 @@ class EdmdSystem {
     image_ = p.image;
     counter_.assign(n, 0);
     last_collision_.assign(n, -std::numeric_limits<double>::infinity());
-    cell_.resize(n);
     pred_.resize(n);
     double r_max = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -108,23 +108,10 @@ class EdmdSystem {
         image_[i][k] += static_cast<int>(s);
       }
     }
-    std::size_t cells = 1;
-    for (int k = 0; k < D; ++k) {
-      // A hair coarser than the largest diameter, so round-off in positions
-      // cannot hide a touching pair two cells apart.
-      nc_[k] = static_cast<int>(std::floor(box.length(k) / (2 * r_max * (1 + 1e-9))));
-      if (nc_[k] < 3) throw std::invalid_argument("EdmdSystem: the box must span at least 3 largest diameters");
-      w_[k] = box.length(k) / nc_[k];
-      cells *= nc_[k];
-    }
-    head_.assign(cells, -1);
-    next_.assign(n, -1);
-    prev_.assign(n, -1);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int k = 0; k < D; ++k)
-        cell_[i][k] = std::clamp(static_cast<int>((beads_[i].x[k] - box.lo[k]) / w_[k]), 0, nc_[k] - 1);
-      link(static_cast<std::int32_t>(i));
-    }
+    // Cells no narrower than the largest diameter (event/cell_grid.hpp).
+    if (!grid_.layout(box, 2 * r_max, n))
+      throw std::invalid_argument("EdmdSystem: the box must span at least 3 largest diameters");
+    for (std::size_t i = 0; i < n; ++i) grid_.insert(static_cast<std::int32_t>(i), beads_[i].x);
     calendar_.reset(n);
     for (std::uint32_t i = 0; i < n; ++i) predict(i);
   }
@@ -178,7 +165,7 @@ class EdmdSystem {
     double gap = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < size(); ++i) {
       const Vec xi = position(i);
-      for_cells(cell_[i], -1, 0, [&](std::int32_t j, const Vec& shift) {
+      grid_.for_cells(grid_.cell(i), -1, 0, [&](std::int32_t j, const Vec& shift) {
         if (static_cast<std::size_t>(j) <= i) return;
         gap = std::min(gap, (position(j) + shift - xi).norm() - beads_[i].r - beads_[j].r);
       });
@@ -222,56 +209,10 @@ class EdmdSystem {
   std::vector<std::array<int, D>> image_;
   std::vector<std::uint32_t> counter_;
   std::vector<double> last_collision_;
-  std::vector<std::array<int, D>> cell_;
   std::vector<Prediction> pred_;
-  std::array<int, D> nc_{};
-  std::array<double, D> w_{};
-  std::vector<std::int32_t> head_, next_, prev_;  // doubly linked bead list per cell
+  CellGrid<D> grid_;
   EventCalendar calendar_;
   EdmdCounters counters_;
-
-  std::size_t cell_index(const std::array<int, D>& c) const {
-    std::size_t idx = c[D - 1];
-    for (int k = D - 2; k >= 0; --k) idx = idx * nc_[k] + c[k];
-    return idx;
-  }
-  void link(std::int32_t i) {
-    const std::size_t c = cell_index(cell_[i]);
-    prev_[i] = -1;
-    next_[i] = head_[c];
-    if (head_[c] >= 0) prev_[head_[c]] = i;
-    head_[c] = i;
-  }
-  void unlink(std::int32_t i) {
-    if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
-    else head_[cell_index(cell_[i])] = next_[i];
-    if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
-  }
-
-  // Calls f(j, shift) for every bead j in the cells around c (offsets -1..1
-  // on every axis, or only offset `layer` on axis `fixed` when fixed >= 0);
-  // shift is the periodic image offset to add to j's position.
-  template <class F>
-  void for_cells(const std::array<int, D>& c, int fixed, int layer, F&& f) const {
-    std::array<int, D> lo, hi;
-    for (int k = 0; k < D; ++k) lo[k] = -1, hi[k] = 1;
-    if (fixed >= 0) lo[fixed] = hi[fixed] = layer;
-    std::array<int, D> o = lo;
-    for (;;) {
-      std::array<int, D> n;
-      Vec shift = Vec::Zero();
-      for (int k = 0; k < D; ++k) {
-        n[k] = c[k] + o[k];
-        if (n[k] < 0) n[k] += nc_[k], shift[k] = -box_.length(k);
-        else if (n[k] >= nc_[k]) n[k] -= nc_[k], shift[k] = box_.length(k);
-      }
-      for (std::int32_t j = head_[cell_index(n)]; j >= 0; j = next_[j]) f(j, shift);
-      int k = 0;  // next offset, odometer-wise
-      while (k < D && o[k] == hi[k]) o[k] = lo[k], ++k;
-      if (k == D) break;
-      ++o[k];
-    }
-  }
 
   // Brings bead i's stored state to the present.
   void advance(std::uint32_t i) {
@@ -295,7 +236,7 @@ class EdmdSystem {
     double best = P.collision - now_;
     std::uint32_t partner = 0;
     bool found = false;
-    for_cells(cell_[i], fixed, layer, [&](std::int32_t j, const Vec& shift) {
+    grid_.for_cells(grid_.cell(i), fixed, layer, [&](std::int32_t j, const Vec& shift) {
       const Bead& bj = beads_[j];
       const double dt = now_ - bj.t;
       Vec r = bj.x + bj.v * dt + shift - bi.x;
@@ -317,7 +258,7 @@ class EdmdSystem {
     Prediction& P = pred_[i];
     double best = EventCalendar::never;
     for (int k = 0; k < D; ++k) {
-      const double lo = box_.lo[k] + cell_[i][k] * w_[k], hi = lo + w_[k];
+      const double lo = grid_.lower_face(i, k), hi = lo + grid_.width(k);
       double up, down;
       if (Gravity && g_[k] != 0) {
         up = flight::first_exit_time(0.5 * g_[k], b.v[k], b.x[k] - hi);
@@ -361,12 +302,10 @@ class EdmdSystem {
     advance(i);
     Prediction& P = pred_[i];
     const int k = P.axis, dir = P.dir;
-    unlink(static_cast<std::int32_t>(i));
-    int& c = cell_[i][k];
-    c += dir;
-    if (c < 0) c = nc_[k] - 1, beads_[i].x[k] += box_.length(k), --image_[i][k];
-    else if (c >= nc_[k]) c = 0, beads_[i].x[k] -= box_.length(k), ++image_[i][k];
-    link(static_cast<std::int32_t>(i));
+    if (const int wrapped = grid_.move(static_cast<std::int32_t>(i), k, dir)) {
+      beads_[i].x[k] -= wrapped * box_.length(k);
+      image_[i][k] += wrapped;
+    }
     ++counters_.cell_crossings;
     // The contact in hand is still exact if its partner kept its course; the
     // cells left behind are farther than a diameter, so only the new layer

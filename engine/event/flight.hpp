@@ -4,6 +4,7 @@
 // so only a bead against a fixed surface (here: a cell face) needs a quadratic.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -50,6 +51,31 @@ double contact_time(const Vec& r, const Vec& u, double sigma) {
   const double disc = b * b - u.squaredNorm() * c;
   if (disc < 0) return never;
   return c / (-b + std::sqrt(disc));
+}
+
+// Time s >= 0 until two growing spheres come to contact: their contact
+// distance is sigma now and grows at sigma_rate (Lubachevsky-Stillinger),
+// r and u as for contact_time. |r + u s| = sigma + sigma_rate s gives
+// a s^2 + 2 b s + c = 0 with a = u.u - sigma_rate^2, b = r.u - sigma sigma_rate,
+// c = r.r - sigma^2 (2 b: the rate of change of c). Unlike fixed spheres, a
+// pair with b >= 0 may still meet when growth outruns separation (a < 0).
+// Roots as q = -(b + sign(b) sqrt(b^2 - a c)): s = c / q when approaching
+// (b < 0: the smaller positive root), s = q / a when not (b >= 0, a < 0: the
+// one positive root), each free of cancellation. A pair overlapping by
+// round-off counts as touching (c = 0): it collides now if approaching.
+template <class Vec>
+inline double growing_contact_time(const Vec& r, const Vec& u, double sigma, double sigma_rate) {
+  const double b = r.dot(u) - sigma * sigma_rate;
+  const double a = u.squaredNorm() - sigma_rate * sigma_rate;
+  if (b >= 0) {
+    if (a >= 0) return never;  // separating faster than growing: the common case
+    const double c = std::max(r.squaredNorm() - sigma * sigma, 0.0);
+    return (b + std::sqrt(b * b - a * c)) / -a;
+  }
+  const double c = std::max(r.squaredNorm() - sigma * sigma, 0.0);
+  const double disc = b * b - a * c;
+  if (disc < 0) return never;  // only when a > 0: the pair passes by
+  return c / (std::sqrt(disc) - b);
 }
 
 }  // namespace granseg::flight

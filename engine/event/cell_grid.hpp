@@ -1,0 +1,127 @@
+// The cell grid of the event-driven engines: a uniform grid over a fully
+// periodic box with a doubly linked list of beads per cell. Cells are at least
+// as wide as the longest contact distance, so the 3^D cells around a bead hold
+// every bead it can touch; a bead changes cell only at its own crossing event,
+// one face at a time, so a move is an unlink and a link (no allocation).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/dim.hpp"
+
+namespace granseg {
+
+template <int D>
+class CellGrid {
+ public:
+  using Vec = typename Dim<D>::Vec;
+  using Cell = std::array<int, D>;
+
+  // Lays out cells a hair wider than `reach` (so round-off in positions cannot
+  // hide a touching pair two cells apart), at most max_per_axis per axis, for
+  // `beads` beads, all unlinked. False when an axis would get fewer than 3
+  // cells: the 3 offsets around a cell would then visit one cell twice.
+  bool layout(const Box<D>& box, double reach, std::size_t beads, int max_per_axis = INT_MAX) {
+    std::size_t cells = 1;
+    for (int k = 0; k < D; ++k) {
+      const double L = box.length(k);
+      const double fit = std::min(std::floor(L / (reach * (1 + 1e-9))), double(max_per_axis));
+      if (!(fit >= 3)) return false;
+      nc_[k] = static_cast<int>(fit);
+      w_[k] = L / nc_[k];
+      lo_[k] = box.lo[k];
+      length_[k] = L;
+      cells *= nc_[k];
+    }
+    head_.assign(cells, -1);
+    next_.assign(beads, -1);
+    prev_.assign(beads, -1);
+    cell_.resize(beads);
+    return true;
+  }
+
+  int cells(int k) const { return nc_[k]; }
+  double width(int k) const { return w_[k]; }
+  double narrowest() const { return *std::min_element(w_.begin(), w_.end()); }
+  const Cell& cell(std::size_t i) const { return cell_[i]; }
+  double lower_face(std::size_t i, int k) const { return lo_[k] + cell_[i][k] * w_[k]; }
+
+  // Puts bead i, at x inside the box, into its cell.
+  void insert(std::int32_t i, const Vec& x) {
+    for (int k = 0; k < D; ++k) cell_[i][k] = std::clamp(static_cast<int>((x[k] - lo_[k]) / w_[k]), 0, nc_[k] - 1);
+    link(i);
+  }
+
+  // Moves bead i one cell along axis k (dir = +1 or -1). Returns +1 when it
+  // left through the upper end of the box (its position must drop by the box
+  // length and its image count rise), -1 through the lower end, 0 otherwise.
+  int move(std::int32_t i, int k, int dir) {
+    unlink(i);
+    int& c = cell_[i][k];
+    c += dir;
+    int wrapped = 0;
+    if (c < 0) c = nc_[k] - 1, wrapped = -1;
+    else if (c >= nc_[k]) c = 0, wrapped = 1;
+    link(i);
+    return wrapped;
+  }
+
+  // Calls f(j, shift) for every bead j in the cells around c (offsets -1..1
+  // on every axis, or only offset `layer` on axis `fixed` when fixed >= 0);
+  // shift is the periodic image offset to add to j's position. Kept out of
+  // line, as it was inside EdmdSystem: inlined into the full search it made
+  // `granseg bench edmd-hs` 2 % slower (same instruction count, measured).
+  template <class F>
+  [[gnu::noinline]] void for_cells(const Cell& c, int fixed, int layer, F&& f) const {
+    Cell lo, hi;
+    for (int k = 0; k < D; ++k) lo[k] = -1, hi[k] = 1;
+    if (fixed >= 0) lo[fixed] = hi[fixed] = layer;
+    Cell o = lo;
+    for (;;) {
+      Cell n;
+      Vec shift = Vec::Zero();
+      for (int k = 0; k < D; ++k) {
+        n[k] = c[k] + o[k];
+        if (n[k] < 0) n[k] += nc_[k], shift[k] = -length_[k];
+        else if (n[k] >= nc_[k]) n[k] -= nc_[k], shift[k] = length_[k];
+      }
+      for (std::int32_t j = head_[index(n)]; j >= 0; j = next_[j]) f(j, shift);
+      int k = 0;  // next offset, odometer-wise
+      while (k < D && o[k] == hi[k]) o[k] = lo[k], ++k;
+      if (k == D) break;
+      ++o[k];
+    }
+  }
+
+ private:
+  Cell nc_{};
+  std::array<double, D> w_{}, lo_{}, length_{};
+  std::vector<std::int32_t> head_, next_, prev_;  // doubly linked bead list per cell
+  std::vector<Cell> cell_;
+
+  std::size_t index(const Cell& c) const {
+    std::size_t idx = c[D - 1];
+    for (int k = D - 2; k >= 0; --k) idx = idx * nc_[k] + c[k];
+    return idx;
+  }
+  void link(std::int32_t i) {
+    const std::size_t c = index(cell_[i]);
+    prev_[i] = -1;
+    next_[i] = head_[c];
+    if (head_[c] >= 0) prev_[head_[c]] = i;
+    head_[c] = i;
+  }
+  void unlink(std::int32_t i) {
+    if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
+    else head_[index(cell_[i])] = next_[i];
+    if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
+  }
+};
+
+}  // namespace granseg
