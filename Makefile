@@ -51,6 +51,6 @@ help:
 	@echo "  make test-all        build, run every test (fast and slow)"
 	@echo "  make bench           build, install LAMMPS, run bench/run_all.sh -> results/bench/"
 	@echo "  make validate        build, run the default validation tier -> results/validation/"
-	@echo "  make validate-paper  build, run the paper-scale validation tier (hours)"
+	@echo "  make validate-paper  build, run the paper tier: results/record/ against the paper (+ paper-scale compacity runs)"
 	@echo "  make clean           remove $(BUILD_DIR)/"
 	@echo "Variables: BUILD_DIR=$(BUILD_DIR) BUILD_TYPE=$(BUILD_TYPE) JOBS=$(JOBS)"

@@ -3,6 +3,7 @@
 //   granseg prepare SCENE.toml --data FILE.data [--set key=value ...]
 //   granseg bench incline3d-thin|tumbler2d|tumbler3d [--out DIR] [--steps N]
 //   granseg pack --dim 2|3 --beads N [--fraction PHI | --jam] --out FILE.vtp [--data FILE.data]
+//   granseg record RUN_DIR --name NAME [--into DIR]
 //   granseg keys
 // Exit status: 0 success, 2 bad input (the message names file, key, range;
 // also a checkpoint that cannot be resumed), 3 stopped by the testing option
@@ -23,6 +24,7 @@
 #include <fmt/format.h>
 
 #include "compacity_command.hpp"
+#include "record_command.hpp"
 #include "event/edmd_bench.hpp"
 #include "pack_command.hpp"
 #include "sweep_command.hpp"
@@ -31,6 +33,7 @@
 #include "io/input_error.hpp"
 #include "io/lammps_data.hpp"
 #include "io/results_files.hpp"
+#include "io/run_record.hpp"
 #include "io/scene_file.hpp"
 #include "io/scene_schema.hpp"
 #include "io/vtp_writer.hpp"
@@ -66,7 +69,7 @@ nlohmann::json provenance(const SceneDescription& scene) {
   return {{"git_revision", build_info::git_revision}, {"compiler", build_info::compiler},
           {"compiler_flags", build_info::flags},      {"build_type", build_info::build_type},
           {"seed", scene.run.seed},                   {"finished_at", stamp},
-          {"scene", resolved_scene_json(scene)}};
+          {"host", this_machine()},                   {"scene", resolved_scene_json(scene)}};
 }
 
 // Results go to DIR.partial and are renamed to DIR only once complete. A
@@ -344,6 +347,7 @@ int main(int argc, char** argv) {
   auto* compacity = add_compacity_command(app);
   auto* sweep = add_sweep_command(app);
   auto* pack = add_pack_command(app);
+  auto* record = add_record_command(app);
 
   try {
     app.parse(argc, argv);
@@ -357,6 +361,7 @@ int main(int argc, char** argv) {
     if (*compacity) return run_compacity_command(*compacity);
     if (*sweep) return run_sweep_command(*sweep);
     if (*pack) return run_pack_command(*pack);
+    if (*record) return run_record_command(*record);
     std::cout << scene_schema_markdown();
     return 0;
   } catch (const StopRequested& stop) {

@@ -23,3 +23,10 @@ target_compile_definitions(test_cli PRIVATE GRANSEG_BINARY="$<TARGET_FILE:granse
 # The validation harness tests link the harness library and read the shipped references.
 target_link_libraries(test_validation_harness PRIVATE granseg_validation)
 target_compile_definitions(test_validation_harness PRIVATE GRANSEG_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/reference_data")
+
+# The results of record and the paper tier: the harness library, the shipped references, and the program.
+target_link_libraries(test_paper_record PRIVATE granseg_validation)
+add_dependencies(test_paper_record granseg)
+target_compile_definitions(test_paper_record PRIVATE GRANSEG_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/reference_data"
+                                                     GRANSEG_REPORT_DIR="${CMAKE_SOURCE_DIR}/report"
+                                                     GRANSEG_BINARY="$<TARGET_FILE:granseg>")

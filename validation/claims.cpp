@@ -8,6 +8,7 @@ std::vector<Claim> claims(Tier tier) {
   add_compacity_claims(tier, out);
   add_numerics_claims(tier, out);
   add_packing_claims(tier, out);
+  add_paper_claims(tier, out);
   return out;
 }
 

@@ -23,6 +23,11 @@ struct Measurement {
   double expected = 0;
   double measured = 0;
   nlohmann::json details = nlohmann::json::object();  // inputs and per-run values
+  // Added to the reference's tolerance (never subtracted): the claim's own
+  // statistical error, where the reference says a claim must add it (one run
+  // of the paper against one of ours). Zero for closed forms. Say why in
+  // details["added_tolerance"].
+  double added_tolerance = 0;
 };
 
 struct Claim {
@@ -49,6 +54,7 @@ void add_contact_claims(Tier tier, std::vector<Claim>& out);
 void add_compacity_claims(Tier tier, std::vector<Claim>& out);
 void add_numerics_claims(Tier tier, std::vector<Claim>& out);
 void add_packing_claims(Tier tier, std::vector<Claim>& out);
+void add_paper_claims(Tier tier, std::vector<Claim>& out);  // paper_claims.cpp: from results/record
 
 const char* to_string(Tier tier);
 

@@ -7,6 +7,7 @@ std::vector<Figure> figures(Tier tier) {
   add_contact_figures(tier, out);
   add_compacity_figures(tier, out);
   add_numerics_figures(tier, out);
+  add_paper_figures(tier, out);
   return out;
 }
 

@@ -29,5 +29,6 @@ std::vector<Figure> figures(Tier tier);
 void add_contact_figures(Tier tier, std::vector<Figure>& out);
 void add_compacity_figures(Tier tier, std::vector<Figure>& out);
 void add_numerics_figures(Tier tier, std::vector<Figure>& out);
+void add_paper_figures(Tier tier, std::vector<Figure>& out);
 
 }  // namespace granseg::validation

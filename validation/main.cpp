@@ -1,5 +1,5 @@
 // granseg-validate: runs a validation tier and writes its report.
-//   granseg-validate --tier default|paper --out DIR [--reference-dir DIR]
+//   granseg-validate --tier default|paper --out DIR [--reference-dir DIR] [--record DIR]
 // Prints one line per claim and a final "N passed, M failed" line.
 // Exit status: 0 every claim passes, 1 a claim fails (or the report cannot be
 // written), 2 bad arguments or an unreadable or malformed reference file.
@@ -15,6 +15,7 @@
 
 #include "claims.hpp"
 #include "io/input_error.hpp"
+#include "record.hpp"
 #include "reference.hpp"
 #include "report.hpp"
 #include "runner.hpp"
@@ -54,6 +55,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"default", "paper"}));
   app.add_option("--out", out_dir, "results folder (created if missing)")->required();
   app.add_option("--reference-dir", reference_dir, "folder of the reference TOML files")->capture_default_str();
+  std::string record = GRANSEG_RECORD_DIR;
+  app.add_option("--record", record, "results of record the paper tier reads (granseg record files runs there)")
+      ->capture_default_str();
   std::string only;
   app.add_option("--only", only, "run only the claims whose id contains this text (the report then lists just those)");
   try {
@@ -66,6 +70,7 @@ int main(int argc, char** argv) {
   std::string rerun;
   for (int i = 0; i < argc; ++i) rerun += (i ? " " : "") + shell_quote(argv[i]);
   const Tier tier = tier_name == "paper" ? Tier::paper : Tier::default_tier;
+  set_record_dir(record);
   std::vector<Claim> tier_claims = claims(tier);
   if (!only.empty())
     std::erase_if(tier_claims, [&](const Claim& c) { return c.id.find(only) == std::string::npos; });
@@ -83,8 +88,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  std::printf("granseg-validate: %s tier, %zu claims, references %s\n", to_string(tier), tier_claims.size(),
-              reference_path.c_str());
+  std::printf("granseg-validate: %s tier, %zu claims, references %s%s\n", to_string(tier), tier_claims.size(),
+              reference_path.c_str(), tier == Tier::paper ? (", record " + record).c_str() : "");
   if (tier_claims.empty())
     std::printf("the %s tier has no cases yet: nothing is claimed or passed\n", to_string(tier));
   std::fflush(stdout);
@@ -92,15 +97,22 @@ int main(int argc, char** argv) {
   TierResult result;
   try {
     result = run_claims(tier, tier_claims, refs, reference_path, print_claim);
-    const ReportOutcome report = write_report(result, {tier_out, GRANSEG_REPORT_DIR, rerun});
-    for (const FigureOutcome& f : report.figures)
-      std::printf("figure %s: %s\n", f.name.c_str(), f.drawn ? "drawn" : f.note.c_str());
-    std::printf("report: %s/report.md (%.2f s)\n", tier_out.c_str(), result.run_seconds);
   } catch (const InputError& e) {
     std::fprintf(stderr, "granseg-validate: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granseg-validate: %s\n", e.what());
+    return 1;
+  }
+  try {
+    const ReportOutcome report = write_report(result, {tier_out, GRANSEG_REPORT_DIR, rerun});
+    for (const FigureOutcome& f : report.figures)
+      std::printf("figure %s: %s\n", f.name.c_str(), f.drawn ? "drawn" : f.note.c_str());
+    std::printf("report: %s/report.md (%.2f s)\n", tier_out.c_str(), result.run_seconds);
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "granseg-validate: the report was not written, %s holds no validation.json: %s\n",
+                 tier_out.c_str(), e.what());
     return 1;
   }
 

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -21,6 +22,7 @@
 #include "io/results_files.hpp"
 #include "io/markup.hpp"
 #include "figures.hpp"
+#include "record.hpp"
 
 extern char** environ;
 
@@ -45,16 +47,47 @@ void write_text(const std::string& path, const std::string& text) {
     if (!out) throw std::runtime_error("cannot write " + tmp);
     out << text;
     out.flush();
-    if (!out) throw std::runtime_error("error while writing " + tmp);
+    if (!out) {
+      out.close();
+      fs::remove(tmp);
+      throw std::runtime_error("error while writing " + tmp);
+    }
   }
   fs::rename(tmp, path);
 }
 
 std::string tolerance_text(const ClaimResult& c) {
   const Reference& ref = *c.reference;
+  std::string t;
   if (ref.tolerance_type == ToleranceType::relative)
-    return fmt::format("{} relative (±{} {})", num(ref.tolerance), num(c.allowed_deviation), ref.unit);
-  return ref.unit.empty() ? fmt::format("±{}", num(ref.tolerance)) : fmt::format("±{} {}", num(ref.tolerance), ref.unit);
+    t = fmt::format("{} relative (±{} {})", num(ref.tolerance), num(c.allowed_deviation - c.added_tolerance), ref.unit);
+  else
+    t = ref.unit.empty() ? fmt::format("±{}", num(ref.tolerance)) : fmt::format("±{} {}", num(ref.tolerance), ref.unit);
+  if (c.added_tolerance > 0)
+    t += fmt::format(" + {} statistical = ±{}{}", num(c.added_tolerance), num(c.allowed_deviation),
+                     ref.unit.empty() ? "" : " " + ref.unit);
+  return t;
+}
+
+// Paper tier: where a claim's result comes from, the runs of record it read
+// (with their revision and date) or the run this report made itself.
+std::string origin_text(const TierResult& r, const ClaimResult& c) {
+  if (r.tier != Tier::paper) return "";
+  if (!c.details.is_object() || !c.details.contains("record"))
+    return fmt::format("just run by this report (granseg {}, {})", build_info::git_revision, utc_now());
+  std::vector<std::string> parts;
+  std::set<std::string> seen;
+  if (c.details.contains("of_record") && c.details["of_record"].is_array())
+    for (const auto& o : c.details["of_record"]) {
+      const std::string name = o.value("name", std::string("?"));
+      if (!seen.insert(name).second) continue;
+      parts.push_back(fmt::format("{} (granseg {}, finished {})", name, o.value("git_revision", std::string("?")),
+                                  o.value("finished_at", std::string("?"))));
+    }
+  if (parts.empty()) return "of record: none in " + c.details["record"].get<std::string>();
+  std::string out = "of record: ";
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? "; " : "") + parts[i];
+  return out;
 }
 
 // ---- figures ---------------------------------------------------------------
@@ -127,6 +160,7 @@ nlohmann::json to_json(const TierResult& r, const ReportOutcome& fig, const Repo
                         {"measured", json_num(c.measured)},
                         {"deviation", json_num(c.deviation)},
                         {"tolerance", json_num(c.allowed_deviation)},
+                        {"tolerance_added", c.added_tolerance},
                         {"tolerance_spec",
                          {{"value", ref.tolerance}, {"type", to_string(ref.tolerance_type)}, {"reason", ref.tolerance_reason}}},
                         {"status", to_string(c.status)},
@@ -139,6 +173,7 @@ nlohmann::json to_json(const TierResult& r, const ReportOutcome& fig, const Repo
       j["derivation"] = ref.derivation;
     }
     if (!c.note.empty()) j["note"] = c.note;
+    if (const std::string o = origin_text(r, c); !o.empty()) j["origin"] = o;
     claims.push_back(std::move(j));
   }
   nlohmann::json figures = nlohmann::json::array();
@@ -165,6 +200,7 @@ nlohmann::json to_json(const TierResult& r, const ReportOutcome& fig, const Repo
                         {"figures", figures},
                         {"claims", claims}};
   if (r.claims.empty()) doc["note"] = fmt::format("the {} tier has no cases yet", to_string(r.tier));
+  if (r.tier == Tier::paper) doc["record_folder"] = record_dir();
   return doc;
 }
 
@@ -198,6 +234,10 @@ std::string markdown(const TierResult& r, const ReportOutcome& fig, const Report
   md << fmt::format("Generated {} by granseg {} ({}, {}). References: `{}`.\n\n", utc_now(), build_info::git_revision,
                     build_info::compiler, build_info::build_type, r.reference_path.empty() ? "none" : r.reference_path);
   md << "**" << summary_line(r) << "** in " << fmt::format("{:.2f}", r.run_seconds) << " s.\n\n";
+  if (r.tier == Tier::paper)
+    md << fmt::format("Results of record are read from `{}` (`--record`); each claim's origin line says whether its "
+                      "result is of record (with the run's revision and date) or was just run by this report.\n\n",
+                      record_dir());
   if (r.claims.empty()) {
     md << fmt::format("The {} tier has no cases yet: nothing is claimed, so nothing passes.\n\n", to_string(r.tier));
   } else {
@@ -210,6 +250,7 @@ std::string markdown(const TierResult& r, const ReportOutcome& fig, const Report
                         c.run_seconds);
       if (!c.note.empty())
         md << fmt::format("| | {}: {} | | | | | | | |\n", c.status == Status::not_run ? "not run" : "error", md_cell(c.note));
+      if (const std::string o = origin_text(r, c); !o.empty()) md << fmt::format("| | origin: {} | | | | | | | |\n", md_cell(o));
     }
     md << "\nExpected: the closed form for the claim's inputs (analytic), the printed number (stated), or the ideal value of a requirement the project sets itself (target). "
           "Deviation: measured - expected. Where a claim runs several start phases (run.seed 1..8: where in a "
@@ -286,6 +327,10 @@ std::string html(const TierResult& r, const ReportOutcome& fig, const ReportOpti
                               build_info::compiler, build_info::build_type))
     << "<code>" << e(r.reference_path.empty() ? "none" : r.reference_path) << "</code>.</p>\n";
   h << "<p><strong>" << summary_line(r) << "</strong> in " << fmt::format("{:.2f}", r.run_seconds) << " s.</p>\n";
+  if (r.tier == Tier::paper)
+    h << "<p>Results of record are read from <code>" << e(record_dir())
+      << "</code> (<code>--record</code>); each claim's origin says whether its result is of record (with the run's "
+         "revision and date) or was just run by this report.</p>\n";
   if (r.claims.empty()) {
     h << "<p>" << fmt::format("The {} tier has no cases yet: nothing is claimed, so nothing passes.", to_string(r.tier))
       << "</p>\n";
@@ -295,6 +340,7 @@ std::string html(const TierResult& r, const ReportOutcome& fig, const ReportOpti
     for (const auto& c : r.claims) {
       h << "<tr><td><code>" << e(c.id) << "</code><br>" << e(c.description);
       if (!c.note.empty()) h << "<br><em>" << (c.status == Status::not_run ? "not run: " : "error: ") << e(c.note) << "</em>";
+      if (const std::string o = origin_text(r, c); !o.empty()) h << "<br><em>origin: " << e(o) << "</em>";
       h << "</td><td class=\"" << to_string(c.status) << "\">" << to_string(c.status) << "</td><td>" << num(c.expected)
         << "</td><td>" << num(c.measured) << "</td><td>" << num(c.deviation) << "</td><td>" << e(tolerance_text(c))
         << "</td><td>" << to_string(c.reference->kind) << "</td><td><a href=\"#" << e(c.reference->id) << "\">"
@@ -349,6 +395,9 @@ std::string html(const TierResult& r, const ReportOutcome& fig, const ReportOpti
 
 ReportOutcome write_report(const TierResult& result, const ReportOptions& options) {
   fs::create_directories(options.out_dir);
+  // Never a stale report behind: if writing fails below, the folder holds no
+  // validation.json (and no report.md/.html) rather than the last run's.
+  for (const char* doc : {"validation.json", "report.md", "report.html"}) fs::remove(options.out_dir + "/" + doc);
   ReportOutcome out;
   for (const Figure& spec : figures(result.tier)) {
     FigureOutcome f;
@@ -366,9 +415,10 @@ ReportOutcome write_report(const TierResult& result, const ReportOptions& option
     }
     out.figures.push_back(std::move(f));
   }
+  // validation.json first: the documents for people are written only beside it.
+  write_json(options.out_dir + "/validation.json", to_json(result, out, options));
   write_text(options.out_dir + "/report.md", markdown(result, out, options));
   write_text(options.out_dir + "/report.html", html(result, out, options));
-  write_json(options.out_dir + "/validation.json", to_json(result, out, options));
   return out;
 }
 

@@ -29,7 +29,10 @@ struct ReportOutcome {
   std::vector<FigureOutcome> figures;
 };
 
-// Draws every figure of figures(result.tier) and writes the documents.
+// Draws every figure of figures(result.tier) and writes the documents,
+// validation.json first. Throws (std::runtime_error naming the file and, for
+// a string that is not UTF-8, where it is) when one cannot be written; the
+// folder then holds no validation.json, never a partial or stale one.
 ReportOutcome write_report(const TierResult& result, const ReportOptions& options);
 
 }  // namespace granseg::validation

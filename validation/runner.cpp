@@ -32,7 +32,8 @@ TierResult run_claims(Tier tier, const std::vector<Claim>& claims, const Referen
       r.measured = m.measured;
       r.details = std::move(m.details);
       r.deviation = m.measured - m.expected;
-      r.allowed_deviation = r.reference->allowed_deviation(m.expected);
+      r.added_tolerance = std::isfinite(m.added_tolerance) && m.added_tolerance > 0 ? m.added_tolerance : 0.0;
+      r.allowed_deviation = r.reference->allowed_deviation(m.expected) + r.added_tolerance;
       // A NaN measurement fails: the comparison is written so that it cannot pass.
       r.status = std::abs(r.deviation) <= r.allowed_deviation ? Status::pass : Status::fail;
     } catch (const NotRun& e) {
@@ -40,6 +41,7 @@ TierResult run_claims(Tier tier, const std::vector<Claim>& claims, const Referen
       r.note = e.what();
       r.details = e.details;
       r.measured = r.deviation = std::nan("");
+      if (r.reference->value) r.expected = *r.reference->value;  // a stated value: what it would have been compared with
     } catch (const std::exception& e) {
       r.status = Status::fail;
       r.note = e.what();

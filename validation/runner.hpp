@@ -20,7 +20,8 @@ struct ClaimResult {
   const Reference* reference = nullptr;
   double expected = 0, measured = 0;
   double deviation = 0;          // measured - expected
-  double allowed_deviation = 0;  // the tolerance, in the quantity's unit
+  double allowed_deviation = 0;  // the tolerance, in the quantity's unit (the reference's plus added_tolerance)
+  double added_tolerance = 0;    // the claim's own statistical error (Measurement::added_tolerance)
   Status status = Status::not_run;
   std::string note;              // why a claim failed without a comparison, or was not run
   double run_seconds = 0;

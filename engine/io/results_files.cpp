@@ -1,6 +1,7 @@
 #include "io/results_files.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -22,8 +23,47 @@ void write_csv(const std::string& path, const Table& table) {
   });
 }
 
+namespace {
+
+// Where `j` holds a string (a value or a key) that is not valid UTF-8, for
+// the message ("the string at /claims/0/note (...) is not valid UTF-8", the
+// string shown with its bad bytes replaced); "" when there is none.
+std::string invalid_utf8(const nlohmann::json& j, const std::string& at) {
+  auto bad = [](const std::string& s) {
+    try {
+      (void)nlohmann::json(s).dump();
+      return false;
+    } catch (const nlohmann::json::type_error&) {
+      return true;
+    }
+  };
+  auto shown = [](const std::string& s) {
+    return nlohmann::json(s.substr(0, 60)).dump(-1, ' ', true, nlohmann::json::error_handler_t::replace);
+  };
+  if (j.is_string() && bad(j.get_ref<const std::string&>()))
+    return fmt::format("the string at {} ({}) is not valid UTF-8", at.empty() ? "/" : at,
+                       shown(j.get_ref<const std::string&>()));
+  if (!j.is_structured()) return "";
+  for (const auto& item : j.items()) {
+    if (bad(item.key())) return fmt::format("a key of {} ({}) is not valid UTF-8", at.empty() ? "/" : at, shown(item.key()));
+    if (std::string why = invalid_utf8(item.value(), at + "/" + item.key()); !why.empty()) return why;
+  }
+  return "";
+}
+
+}  // namespace
+
 void write_json(const std::string& path, const nlohmann::json& doc) {
-  write_atomically(path, [&](std::FILE* out) { fmt::print(out, "{}\n", doc.dump(2)); });
+  // Serialised before the file is opened: a document that cannot be written
+  // leaves no file, and the message says which string is at fault.
+  std::string text;
+  try {
+    text = doc.dump(2);
+  } catch (const nlohmann::json::type_error& e) {
+    const std::string why = invalid_utf8(doc, "");
+    throw std::runtime_error(fmt::format("cannot write {}: {}{}", path, why.empty() ? "" : why + ": ", e.what()));
+  }
+  write_atomically(path, [&](std::FILE* out) { fmt::print(out, "{}\n", text); });
 }
 
 }  // namespace granseg

@@ -1,0 +1,377 @@
+// The results of record and the paper tier that reads them: `granseg record`
+// files a finished run (small files, subsampled tables, atomically) and
+// refuses an unfinished one; a paper-tier claim passes or fails against
+// paper.toml on a record that holds its case, and is not-run (never pass)
+// on an empty record or one whose runs are not the paper's scene. The
+// records here are synthetic, written by the tests into temporary folders
+// (results/record/ holds real runs only).
+#define BOOST_TEST_MODULE paper_record
+#include <boost/test/unit_test.hpp>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "claims.hpp"
+#include "io/input_error.hpp"
+#include "io/run_record.hpp"
+#include "record.hpp"
+#include "reference.hpp"
+#include "report.hpp"
+#include "runner.hpp"
+
+using namespace granseg;
+using namespace granseg::validation;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path work = fs::temp_directory_path() / "granseg_test_paper_record";
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+void write(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+}
+
+struct Cli {
+  int status;
+  std::string output;
+};
+Cli run_granseg(const std::string& args) {
+  fs::create_directories(work);
+  const fs::path log = work / "output.txt";
+  const int raw = std::system((std::string(GRANSEG_BINARY) + " " + args + " >" + log.string() + " 2>&1").c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read(log)};
+}
+
+// ---- a synthetic record ------------------------------------------------------
+
+constexpr double kR = 0.02425;  // D/2 of the paper's drum
+
+void file_case(const fs::path& record, const std::string& name, const nlohmann::json& summary) {
+  nlohmann::json s = summary;
+  s["git_revision"] = "testrev0";
+  s["finished_at"] = "2026-01-02T03:04:05Z";
+  write(record / name / "summary.json", s.dump(2));
+  write(record / name / "record.json", nlohmann::json{{"schema", 1}, {"name", name}, {"filed_at", "2026-01-03T00:00:00Z"}}.dump());
+}
+
+nlohmann::json tumbler(int dim, double ratio, double tracer_d, double rt_over_r, double std_over_r, int kept,
+                       bool converged = true, double rpm = 15) {
+  return {{"scene",
+           {{"scene", {{"type", "tumbler"}, {"dimension", dim}, {"size_ratio", ratio}}},
+            {"beads", {{"diameter", tracer_d / ratio}}},
+            {"tumbler", {{"inner_diameter", 0.0485}, {"rpm", rpm}, {"fill_fraction", 0.5}}},
+            {"tracers", {{"count", 1}, {"volume_fraction", 0.0}}}}},
+          {"R", kR},
+          {"tracers",
+           {{{"id", 7},
+             {"diameter", tracer_d},
+             {"size_ratio", ratio},
+             {"R_t", rt_over_r * kR},
+             {"R_t_std", std_over_r * kR},
+             {"kept_passages", kept},
+             {"converged", converged}}}}};
+}
+
+nlohmann::json incline(double ratio, double h, bool converged = true, double slope = 23) {
+  return {{"scene",
+           {{"scene", {{"type", "incline"}, {"dimension", 3}, {"size_ratio", ratio}, {"slope_deg", slope}}},
+            {"beads", {{"diameter", 0.006}}},
+            {"incline", {{"thickness", 0.112}, {"length", 20}, {"width", 20}}},
+            {"tracers", {{"count", 1}, {"volume_fraction", 0.0}, {"release", "surface"}}}}},
+          {"h_max", 0.112},
+          {"tracers",
+           {{{"id", 3},
+             {"diameter", 0.006 * ratio},
+             {"size_ratio", ratio},
+             {"h", h},
+             {"h_std", 0.002},
+             {"converged", converged},
+             {"transient_end_time", 1.0}}}}};
+}
+
+fs::path fresh_record(const std::string& name) {
+  const fs::path dir = work / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Runs the paper tier's claims with this id (they read record_dir()).
+ClaimResult run_claim(const fs::path& record, const std::string& id, TierResult* keep = nullptr) {
+  set_record_dir(record.string());
+  static const ReferenceSet refs = load_reference_folder(GRANSEG_REFERENCE_DIR);
+  std::vector<Claim> chosen;
+  for (const Claim& c : claims(Tier::paper))
+    if (c.id == id) chosen.push_back(c);
+  BOOST_REQUIRE_MESSAGE(chosen.size() == 1, "no paper claim " << id);
+  TierResult r = run_claims(Tier::paper, chosen, refs, GRANSEG_REFERENCE_DIR, nullptr);
+  ClaimResult out = r.claims.at(0);
+  if (keep) *keep = std::move(r);
+  return out;
+}
+
+bool from_record(const std::string& id) { return id.starts_with("tumbler") || id.starts_with("nath3d"); }
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(an_empty_or_missing_record_leaves_every_record_claim_not_run) {
+  const fs::path empty = fresh_record("empty");
+  set_record_dir(empty.string());
+  const ReferenceSet refs = load_reference_folder(GRANSEG_REFERENCE_DIR);
+  std::vector<Claim> chosen;
+  for (const Claim& c : claims(Tier::paper))
+    if (from_record(c.id)) chosen.push_back(c);
+  BOOST_REQUIRE(chosen.size() >= 10u);
+  for (const fs::path& dir : {empty, work / "no-such-record"}) {
+    set_record_dir(dir.string());
+    const TierResult r = run_claims(Tier::paper, chosen, refs, GRANSEG_REFERENCE_DIR, nullptr);
+    for (const ClaimResult& c : r.claims) {
+      BOOST_TEST((c.status == Status::not_run), c.id << ": " << to_string(c.status));
+      BOOST_TEST(c.note.find("holds no") != std::string::npos, c.note);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_recorded_tumbler_passes_or_fails_against_the_paper) {
+  // tumbler2d_rt_over_r_asymptote_3mm: 0.55 +- 0.005, plus twice R_t's standard error (0.004 / sqrt 4 = 0.002).
+  const fs::path rec = fresh_record("tumbler-pass");
+  file_case(rec, "t2d-dt16-3mm", tumbler(2, 16, 0.003, 0.557, 0.004, 4));
+  TierResult tier;
+  const ClaimResult pass = run_claim(rec, "tumbler2d-rt-asymptote", &tier);
+  BOOST_TEST((pass.status == Status::pass), pass.note);
+  BOOST_TEST(pass.measured == 0.557, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(pass.added_tolerance == 0.004, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(pass.details.at("of_record").at(0).at("name") == "t2d-dt16-3mm");
+
+  const fs::path miss = fresh_record("tumbler-fail");
+  file_case(miss, "t2d-dt16-3mm", tumbler(2, 16, 0.003, 0.60, 0.004, 4));
+  BOOST_TEST((run_claim(miss, "tumbler2d-rt-asymptote").status == Status::fail));
+  // Just outside: 0.55 + 0.005 + 0.004 = 0.559 < 0.5595.
+  file_case(miss, "t2d-dt16-3mm", tumbler(2, 16, 0.003, 0.5595, 0.004, 4));
+  BOOST_TEST((run_claim(miss, "tumbler2d-rt-asymptote").status == Status::fail));
+
+  // The 4.85 mm series against the 3 mm asymptote gets the paper's 4 % size-effect bound too.
+  const fs::path other = fresh_record("tumbler-485");
+  file_case(other, "t2d-dt16-4.85mm", tumbler(2, 16, 0.00485, 0.53, 0.004, 4));
+  const ClaimResult c485 = run_claim(other, "tumbler2d-rt-asymptote");
+  BOOST_TEST((c485.status == Status::pass), c485.note);
+  BOOST_TEST(c485.added_tolerance == 0.004 + 0.04 * 0.53, boost::test_tools::tolerance(1e-9));
+
+  // The periphery: (R - d_t/2 - R_t)/d within half a disk.
+  const fs::path edge = fresh_record("tumbler-periphery");
+  const double at_wall = (kR - 0.0015) / kR;
+  file_case(edge, "t2d-dt2", tumbler(2, 2, 0.003, at_wall - 0.2 * 0.0015 / kR, 0.001, 5));
+  BOOST_TEST((run_claim(edge, "tumbler2d-periphery-small-ratios").status == Status::pass));
+  file_case(edge, "t2d-dt2", tumbler(2, 2, 0.003, 0.6, 0.001, 5));
+  BOOST_TEST((run_claim(edge, "tumbler2d-periphery-small-ratios").status == Status::fail));
+
+  // The report says the result is of record, with its revision and date; its figure draws the record.
+  set_record_dir(rec.string());
+  const fs::path out = work / "report";
+  fs::remove_all(out);
+  write_report(tier, {out.string(), GRANSEG_REPORT_DIR, "test"});
+  const std::string md = read(out / "report.md");
+  BOOST_TEST(md.find("origin: of record: t2d-dt16-3mm (granseg testrev0, finished 2026-01-02T03:04:05Z)") !=
+                 std::string::npos, md);
+  const std::string csv = read(out / "tumbler_rt.csv");
+  BOOST_TEST(csv.find("\n1,16,0.557") != std::string::npos, csv);  // the point drawn, series 1 (2D, 3 mm)
+}
+
+BOOST_AUTO_TEST_CASE(the_periphery_gap_of_a_recorded_2d_tumbler_is_finite_and_in_small_disks) {
+  // Shaped as results/record/tumbler2d-dt3mm-ratio2 (a 3 mm tracer among 1.5 mm disks, 10 kept passages), with
+  // the first tracer's results repeated at the top level and the unused tables of the resolved scene, as the
+  // tumbler writes them: gap (R - d_t/2 - R_t)/d = 0.398 d, against 0 +- (0.5 + 2 SE = 0.400).
+  constexpr double rt = 0.02215302072933031, sd = 0.0009490573982005125;
+  nlohmann::json s = tumbler(2, 2, 0.003, rt / kR, sd / kR, 10);
+  s["scene"]["beads"].update({{"disk_thickness", 1.0}, {"polydispersity", 0.05}});
+  s["scene"]["scene"]["slope_deg"] = 23.0;
+  s["scene"]["incline"] = {{"length", 20.0}, {"width", 20.0}, {"thickness", 0.112}};
+  s["scene"]["tracers"]["release"] = "surface";
+  s["scene"]["tumbler"].update({{"axial_length", 10.0}, {"tracer_start", "point"}, {"tracer_z", -0.006}});
+  s["tracers"][0].update({{"R_t_over_R", rt / kR}, {"R_t_std_over_R", sd / kR}, {"passages", 16},
+                          {"transient_passages", 6}, {"periphery_R_t_over_R", (kR - 0.0015) / kR}});
+  for (const char* k : {"R_t", "R_t_std", "R_t_over_R", "R_t_std_over_R", "kept_passages", "passages", "converged"})
+    s[k] = s["tracers"][0][k];
+  s["rpm"] = 15.0;
+  const fs::path rec = fresh_record("tumbler-periphery-of-record");
+  file_case(rec, "tumbler2d-dt3mm-ratio2", s);
+  const ClaimResult c = run_claim(rec, "tumbler2d-periphery-small-ratios");
+  BOOST_TEST((c.status == Status::pass), to_string(c.status) << ": " << c.note);
+  BOOST_TEST(std::isfinite(c.measured));
+  BOOST_TEST(c.measured == (kR - 0.0015 - rt) / 0.0015, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(c.measured == 0.398, boost::test_tools::tolerance(1e-3));
+  BOOST_TEST(c.added_tolerance == 2 * sd / std::sqrt(10.0) / 0.0015, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(c.allowed_deviation == 0.5 + c.added_tolerance, boost::test_tools::tolerance(1e-12));
+  const auto& run = c.details.at("runs").at(0);
+  BOOST_TEST(run.at("value").is_number());
+  BOOST_TEST(run.at("standard_error").is_number());
+  BOOST_TEST(run.at("within") == true);
+}
+
+BOOST_AUTO_TEST_CASE(runs_that_are_not_the_papers_case_are_left_out_and_the_claim_is_not_run) {
+  const fs::path rec = fresh_record("left-out");
+  file_case(rec, "slow-drum", tumbler(2, 16, 0.003, 0.55, 0.004, 4, true, 10));
+  file_case(rec, "short-run", tumbler(2, 20, 0.003, 0.55, 0.004, 2, false));
+  const ClaimResult c = run_claim(rec, "tumbler2d-rt-asymptote");
+  BOOST_TEST((c.status == Status::not_run));
+  BOOST_TEST(c.note.find("slow-drum: tumbler.rpm = 10") != std::string::npos, c.note);
+  BOOST_TEST(c.note.find("short-run: R_t not converged") != std::string::npos, c.note);
+  BOOST_TEST(c.details.at("left_out").size() == 2u);
+}
+
+BOOST_AUTO_TEST_CASE(a_recorded_incline_curve_passes_or_fails_against_the_paper) {
+  // incline3d_dt8_h: 0.05 +- 0.005 m; a trajectory in tracers.csv gives the batch-means error added.
+  const fs::path rec = fresh_record("nath3d");
+  file_case(rec, "nath3d-size_ratio-8", incline(8, 0.053));
+  BOOST_TEST((run_claim(rec, "nath3d-dt8-h").status == Status::pass));
+  file_case(rec, "nath3d-size_ratio-8", incline(8, 0.07));
+  BOOST_TEST((run_claim(rec, "nath3d-dt8-h").status == Status::fail));
+  std::string traj = "# subsampled by granseg record: ...\nt,tracer,x,y,z\n";
+  for (int i = 0; i < 400; ++i) traj += std::to_string(0.01 * i) + ",3,0,0," + std::to_string(i % 2 ? 0.0561 : 0.0559) + "\n";
+  write(rec / "nath3d-size_ratio-8" / "tracers.csv", traj);
+  file_case(rec, "nath3d-size_ratio-8", incline(8, 0.056));
+  const ClaimResult c = run_claim(rec, "nath3d-dt8-h");
+  BOOST_TEST((c.status == Status::fail));  // 0.006 off, and the added error is tiny
+  BOOST_TEST(c.added_tolerance < 1e-5);
+  BOOST_TEST(c.details.at("runs").at(0).at("standard_error").is_number());
+
+  // The maximum: 1.5 in [1.5, 1.8], bracketed by 1.2 and 3.
+  const fs::path curve = fresh_record("nath3d-curve");
+  file_case(curve, "a-1.5", incline(1.5, 0.100));
+  file_case(curve, "b-3", incline(3, 0.090));
+  const ClaimResult unbracketed = run_claim(curve, "nath3d-max-ratio");
+  BOOST_TEST((unbracketed.status == Status::not_run), unbracketed.note);
+  file_case(curve, "c-1.2", incline(1.2, 0.095));
+  const ClaimResult peak = run_claim(curve, "nath3d-max-ratio");
+  BOOST_TEST((peak.status == Status::pass), peak.note);
+  BOOST_TEST(peak.measured == 1.5);
+  file_case(curve, "b-3", incline(3, 0.105));  // the curve peaks at 3 instead
+  BOOST_TEST((run_claim(curve, "nath3d-max-ratio").status == Status::fail));
+  // A run on another slope is not the paper's.
+  file_case(curve, "d-8-20deg", incline(8, 0.05, true, 20));
+  BOOST_TEST((run_claim(curve, "nath3d-dt8-h").status == Status::not_run));
+}
+
+BOOST_AUTO_TEST_CASE(a_damaged_record_fails_the_claims_instead_of_looking_empty) {
+  const fs::path rec = fresh_record("damaged");
+  write(rec / "half-filed" / "summary.json", "{}");
+  const ClaimResult c = run_claim(rec, "tumbler2d-rt-asymptote");
+  BOOST_TEST((c.status == Status::fail));
+  BOOST_TEST(c.note.find("record.json") != std::string::npos, c.note);
+  // A filing in progress (NAME.partial) is not read.
+  fs::remove_all(rec / "half-filed");
+  write(rec / "x.partial" / "summary.json", "{}");
+  BOOST_TEST((run_claim(rec, "tumbler2d-rt-asymptote").status == Status::not_run));
+}
+
+BOOST_AUTO_TEST_CASE(a_report_that_cannot_be_written_leaves_no_partial_or_stale_validation_json) {
+  const fs::path rec = fresh_record("report-failure");
+  file_case(rec, "t2d-dt2", tumbler(2, 2, 0.003, 0.9135, 0.039, 10));
+  TierResult tier;
+  run_claim(rec, "tumbler2d-periphery-small-ratios", &tier);
+  const fs::path out = work / "report-failure-out";
+  fs::remove_all(out);
+  write_report(tier, {out.string(), GRANSEG_REPORT_DIR, "test"});
+  BOOST_REQUIRE(fs::exists(out / "validation.json"));
+
+  // A string that is not UTF-8 (a 3-byte character cut after 2 bytes, then '^': nlohmann's "invalid UTF-8 byte
+  // at index 2: 0x5E") cannot be serialised: the writer says where it is, and leaves neither validation.json.tmp
+  // nor the last run's validation.json and report.
+  tier.claims.at(0).details["runs"].at(0)["reason"] = std::string("\xE2\x88^2 d");
+  std::string what;
+  try {
+    write_report(tier, {out.string(), GRANSEG_REPORT_DIR, "test"});
+  } catch (const std::exception& e) {
+    what = e.what();
+  }
+  BOOST_TEST(what.find((out / "validation.json").string()) != std::string::npos, what);
+  BOOST_TEST(what.find("/claims/0/details/runs/0/reason") != std::string::npos, what);
+  BOOST_TEST(what.find("not valid UTF-8") != std::string::npos, what);
+  for (const char* f : {"validation.json", "validation.json.tmp", "report.md", "report.html"})
+    BOOST_TEST(!fs::exists(out / f), f);
+
+  // Valid again: the report is written whole.
+  tier.claims.at(0).details["runs"].at(0)["reason"] = "\u221a2 d";
+  write_report(tier, {out.string(), GRANSEG_REPORT_DIR, "test"});
+  BOOST_TEST(nlohmann::json::parse(read(out / "validation.json"))["claims"][0]["id"] ==
+             "tumbler2d-periphery-small-ratios");
+  BOOST_TEST(!fs::exists(out / "validation.json.tmp"));
+}
+
+// ---- granseg record ----------------------------------------------------------------
+
+BOOST_AUTO_TEST_CASE(granseg_record_files_a_finished_run_and_refuses_an_unfinished_one) {
+  const fs::path scene = work / "tiny.toml";
+  write(scene,
+        "[scene]\ntype = \"incline\"\ndimension = 2\nslope_deg = 22.0\nsize_ratio = 2.0\n[incline]\nlength = 12\n"
+        "thickness = 0.04\n[tracers]\ncount = 1\nrelease = \"bottom\"\n[run]\nduration = 0.05\n"
+        "sample_interval = 0.002\nsnapshot_interval = 0.025\n");
+  const fs::path run = work / "tiny-run", into = work / "record";
+  fs::remove_all(run);
+  fs::remove_all(into);
+  const Cli ran = run_granseg("run " + scene.string() + " --out " + run.string());
+  BOOST_REQUIRE_MESSAGE(ran.status == 0, ran.output);
+
+  // Unfinished: DIR.partial, DIR when only DIR.partial exists, a checkpoint, no summary.json.
+  fs::remove_all(work / "going.partial");
+  fs::create_directories(work / "going.partial");
+  fs::copy_file(run / "summary.json", work / "going.partial" / "summary.json");
+  for (const std::string& dir : {(work / "going.partial").string(), (work / "going").string()}) {
+    const Cli r = run_granseg("record " + dir + " --name going --into " + into.string());
+    BOOST_TEST(r.status == 2, r.output);
+    BOOST_TEST(r.output.find("finished") != std::string::npos, r.output);
+  }
+  fs::create_directories(work / "no-summary");
+  const Cli none = run_granseg("record " + (work / "no-summary").string() + " --name x --into " + into.string());
+  BOOST_TEST(none.status == 2);
+  BOOST_TEST(none.output.find("summary.json") != std::string::npos, none.output);
+  BOOST_TEST(!fs::exists(into / "going"));
+  BOOST_TEST(!fs::exists(into / "x"));
+
+  // Finished: small files only, long tables subsampled and saying so.
+  const Cli filed = run_granseg("record " + run.string() + " --name tiny --into " + into.string() + " --max-rows 10");
+  BOOST_REQUIRE_MESSAGE(filed.status == 0, filed.output);
+  const fs::path c = into / "tiny";
+  for (const char* f : {"summary.json", "scene.toml", "record.json", "tracers.csv", "flow.csv", "profiles.csv"})
+    BOOST_TEST(fs::exists(c / f), f);
+  BOOST_TEST(!fs::exists(c / "snapshots"));
+  BOOST_TEST(!fs::exists(c / "snapshots.pvd"));
+  BOOST_TEST(!fs::exists(into / "tiny.partial"));
+  BOOST_TEST(read(c / "summary.json") == read(run / "summary.json"));
+  const std::string tracers = read(c / "tracers.csv");
+  BOOST_TEST(tracers.starts_with("# subsampled by granseg record"), tracers.substr(0, 80));
+  std::size_t rows = 0;
+  for (char ch : tracers) rows += ch == '\n';
+  BOOST_TEST(rows - 2 <= 11u);  // header and note; at most max_rows + the last row
+  const auto record = nlohmann::json::parse(read(c / "record.json"));
+  BOOST_TEST(record["source_run"].get<std::string>().find("tiny-run") != std::string::npos);
+  BOOST_TEST(record["machine_source"].get<std::string>().find("summary.json") != std::string::npos);
+  bool pvd_left_out = false;
+  for (const auto& l : record["left_out"]) pvd_left_out |= l["name"] == "snapshots.pvd";
+  BOOST_TEST(pvd_left_out);
+  for (const auto& f : record["files"])
+    if (f["name"] == "scene.toml") BOOST_TEST(f["check"].get<std::string>().starts_with("read back: the same"));
+  // The record reads back; the same name again needs --overwrite.
+  BOOST_TEST(load_record(into.string()).size() == 1u);
+  BOOST_TEST(run_granseg("record " + run.string() + " --name tiny --into " + into.string()).status == 2);
+  BOOST_TEST(run_granseg("record " + run.string() + " --name tiny --into " + into.string() + " --overwrite").status == 0);
+  // scene.toml is the scene as run.
+  const Cli again = run_granseg("run " + (c / "scene.toml").string() + " --out " + (work / "rerun").string() + " --overwrite");
+  BOOST_REQUIRE_MESSAGE(again.status == 0, again.output);
+  BOOST_TEST(nlohmann::json::parse(read(work / "rerun" / "summary.json"))["scene"] ==
+             nlohmann::json::parse(read(run / "summary.json"))["scene"]);
+}

@@ -1,0 +1,688 @@
+// Paper tier: the paper's tumbler and thin-incline curves compared, point by
+// point, with the results of record (results/record/, filed by `granseg
+// record`; record.hpp). Nothing here runs a simulation: a paper-scale run
+// takes hours, so the claims read the record, and a claim with no suitable
+// run there is not-run, never pass. The references are paper.toml's stated
+// values; where a reference says a claim must add its own statistical error,
+// the claim adds twice the standard error of its measured mean
+// (Measurement::added_tolerance) and says how it was estimated.
+//
+// Which recorded runs a claim uses: the paper's scene (checked key by key
+// from the resolved scene in summary.json; a run of the same kind with
+// another value is listed as left out, with the key), the claim's range of
+// size ratios, and a converged tracer (a tracer still migrating, or a drum
+// with fewer than 3 kept passages, has no equilibrium to compare).
+#include "claims.hpp"
+#include "figures.hpp"
+#include "record.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <optional>
+#include <set>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "io/input_error.hpp"
+#include "io/sweep_file.hpp"
+
+namespace granseg::validation {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr double kDrumD = 0.0485;     // tumbler inner diameter [m], both series ("2D simulations of rotating tumbler")
+constexpr double kMaxTracer = 0.006;  // "Up to a diameter of d_t=6 mm, R_t are almost identical." ("Higher size ratios")
+constexpr double kInclineD = 0.006;   // small beads of the inclines [m]
+constexpr double kThinHmax = 0.112;   // the nath3d flow thickness [m] (caption of Fig. nath3d)
+constexpr double kSizeEffect = 0.04;  // tumbler2d_tracer_size_effect_upto6mm's bound, read from the reference
+
+double num(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
+bool same(double a, double b, double rel = 1e-6) { return std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b)); }
+
+// ---- which runs ------------------------------------------------------------
+
+enum class Kind { tumbler2d, tumbler3d, nath3d };
+
+const char* kind_words(Kind k) {
+  switch (k) {
+    case Kind::tumbler2d: return "2D tumbler (D = 48.5 mm, 15 rpm, half-filled, one tracer)";
+    case Kind::tumbler3d: return "3D tumbler (D = 48.5 mm, 15 rpm, half-filled, one tracer)";
+    case Kind::nath3d: return "thin 3D incline (nath3d: d = 6 mm, 23 deg, h_max = 0.112 m, 20d x 20d or 40d x 40d, one tracer)";
+  }
+  return "?";
+}
+
+bool is_kind(const RecordedRun& r, Kind k) {
+  const auto type = r.scene("scene", "type"), dim = r.scene("scene", "dimension");
+  if (!type.is_string() || !dim.is_number()) return false;
+  if (k == Kind::nath3d) return type == "incline" && dim == 3;
+  return type == "tumbler" && dim == (k == Kind::tumbler2d ? 2 : 3);
+}
+
+// The scene keys a run must have to be the paper's case, with the paper's
+// value; a run of the right kind that differs is left out naming the key.
+std::string scene_mismatch(const RecordedRun& r, Kind k) {
+  struct Want { const char* table; const char* key; double value; };
+  std::vector<Want> want;
+  if (k == Kind::nath3d)
+    want = {{"scene", "slope_deg", 23.0}, {"incline", "thickness", kThinHmax}, {"beads", "diameter", kInclineD},
+            {"tracers", "count", 1}, {"tracers", "volume_fraction", 0}};
+  else
+    want = {{"tumbler", "inner_diameter", kDrumD}, {"tumbler", "rpm", 15.0}, {"tumbler", "fill_fraction", 0.5},
+            {"tracers", "count", 1}, {"tracers", "volume_fraction", 0}};
+  for (const Want& w : want) {
+    const double v = num(r.scene(w.table, w.key));
+    if (!(w.value == 0 ? v == 0 : same(v, w.value)))
+      return fmt::format("{}.{} = {} (the paper's: {})", w.table, w.key, r.scene(w.table, w.key).dump(), w.value);
+  }
+  if (k == Kind::nath3d) {
+    const double L = num(r.scene("incline", "length")), W = num(r.scene("incline", "width"));
+    if (!(L == W && (L == 20 || L == 40)))
+      return fmt::format("domain {} d x {} d (the paper's: 20d x 20d or 40d x 40d)", L, W);
+  }
+  return "";
+}
+
+struct Candidate {
+  const RecordedRun* run = nullptr;
+  nlohmann::json tracer;   // summary.json tracers[0]
+  double ratio = NAN;      // d_t/d
+  double tracer_d = NAN;   // [m]
+  double d = NAN;          // small-bead diameter [m]
+};
+
+struct Selection {
+  std::shared_ptr<const std::vector<RecordedRun>> record;  // what the candidates point into
+  std::vector<Candidate> used;
+  nlohmann::json left_out = nlohmann::json::array();
+  nlohmann::json of_record = nlohmann::json::array();
+
+  nlohmann::json details() const {
+    return {{"record", record_dir()}, {"of_record", of_record}, {"left_out", left_out}};
+  }
+};
+
+struct Filter {
+  Kind kind;
+  double lo = 0, hi = 1e9;                    // size ratios kept, inclusive
+  std::string range_words;                    // "d_t/d from 16 to 33"
+  double max_tracer = kMaxTracer;             // [m], tumblers only
+  std::function<std::string(const Candidate&)> extra = {};  // another reason to leave a run out
+};
+
+// Runs of the record (record_dir()) a claim uses; NotRun when there are none.
+Selection select_runs(const Filter& f) {
+  Selection s;
+  s.record = std::make_shared<const std::vector<RecordedRun>>(load_record(record_dir()));
+  for (const RecordedRun& r : *s.record) {
+    if (!is_kind(r, f.kind)) continue;
+    Candidate c{&r, r.tracer()};
+    c.ratio = num(c.tracer.is_object() ? c.tracer.value("size_ratio", nlohmann::json()) : nlohmann::json());
+    c.tracer_d = num(c.tracer.is_object() ? c.tracer.value("diameter", nlohmann::json()) : nlohmann::json());
+    c.d = num(r.scene("beads", "diameter"));
+    if (!(c.ratio >= f.lo - 1e-6 && c.ratio <= f.hi + 1e-6)) continue;  // another point of the curve: not listed
+    std::string why = scene_mismatch(r, f.kind);
+    if (why.empty() && !c.tracer.is_object()) why = "summary.json has no tracer";
+    if (why.empty() && f.kind != Kind::nath3d && !(c.tracer_d <= f.max_tracer * (1 + 1e-6)))
+      why = fmt::format("tracer d_t = {:.4g} mm, above the {:.4g} mm this claim accepts", 1e3 * c.tracer_d, 1e3 * f.max_tracer);
+    if (why.empty() && !c.tracer.contains("converged"))
+      why = "its summary.json says nothing about convergence (written by an older granseg): no equilibrium to compare";
+    if (why.empty() && !c.tracer.value("converged", false))
+      why = f.kind == Kind::nath3d ? "the tracer had not converged (still migrating when the run ended): its h is no equilibrium"
+                                   : fmt::format("R_t not converged ({} kept passages, 3 needed): run longer",
+                                                 c.tracer.value("kept_passages", 0));
+    if (why.empty() && f.extra) why = f.extra(c);
+    if (!why.empty()) {
+      s.left_out.push_back({{"name", r.name}, {"size_ratio", c.ratio}, {"reason", why}});
+      continue;
+    }
+    s.used.push_back(c);
+    s.of_record.push_back(r.origin());
+  }
+  if (s.used.empty()) {
+    std::string why = fmt::format("the record ({}) holds no {} run with {}", record_dir(), kind_words(f.kind), f.range_words);
+    for (const auto& l : s.left_out)
+      why += fmt::format("; left out {}: {}", l["name"].get<std::string>(), l["reason"].get<std::string>());
+    throw NotRun(why + " (file a finished paper-scale run with granseg record)", s.details());
+  }
+  return s;
+}
+
+// ---- what one run gives ------------------------------------------------------
+
+struct Point {
+  double value = NAN;
+  double added = 0;                                  // statistical error (and allowances) added to the tolerance
+  nlohmann::json about = nlohmann::json::object();   // how
+};
+
+// Standard error of R_t: R_t_std / sqrt(kept passages), passages taken as
+// independent (one per turn, through the flowing layer in between).
+double rt_standard_error(const Candidate& c) {
+  const double sd = num(c.tracer.value("R_t_std", nlohmann::json())), n = c.tracer.value("kept_passages", 0);
+  return n >= 2 && std::isfinite(sd) ? sd / std::sqrt(n) : std::nan("");
+}
+
+// Batch-means standard error of h: the tracer's z after its transient, from
+// the record's tracers.csv, in 10 consecutive batches. NaN when the record
+// holds no trajectory (or fewer than 20 steady samples).
+double h_standard_error(const Candidate& c) {
+  const CsvData t = read_run_csv(*c.run, "tracers.csv");
+  const int it = t.column("t"), iid = t.column("tracer"), iz = t.column("z");
+  if (it < 0 || iz < 0) return std::nan("");
+  const double from = num(c.tracer.value("transient_end_time", nlohmann::json()));
+  const double id = num(c.tracer.value("id", nlohmann::json()));
+  std::vector<double> z;
+  for (const auto& row : t.rows)
+    if (row[it] >= from && (iid < 0 || row[iid] == id)) z.push_back(row[iz]);
+  constexpr int kBatches = 10;
+  if (z.size() < 2 * kBatches) return std::nan("");
+  const std::size_t per = z.size() / kBatches;
+  std::vector<double> means;
+  for (int b = 0; b < kBatches; ++b)
+    means.push_back(std::accumulate(z.begin() + b * per, z.begin() + (b + 1) * per, 0.0) / double(per));
+  const double m = std::accumulate(means.begin(), means.end(), 0.0) / kBatches;
+  double ss = 0;
+  for (double v : means) ss += (v - m) * (v - m);
+  return std::sqrt(ss / (kBatches - 1) / kBatches);
+}
+
+// Twice the standard error, in the unit of the value (`scale` converts);
+// 0 with a note when it cannot be estimated.
+void add_two_se(Point& p, double se, double scale, const std::string& how) {
+  if (std::isfinite(se)) {
+    p.added += 2 * se * scale;
+    p.about["standard_error"] = se * scale;
+    p.about["standard_error_from"] = how;
+  } else {
+    p.about["standard_error"] = nullptr;
+    p.about["standard_error_from"] = "not estimated (" + how + " unavailable): nothing added";
+  }
+}
+
+// Compares every run with the reference; the measured value is the run
+// furthest outside its tolerance (all of them in details["runs"]).
+Measurement compare_each(const Reference& ref, const Selection& s, const std::function<Point(const Candidate&)>& eval,
+                         const std::string& added_why) {
+  const double expected = *ref.value;
+  Measurement m;
+  m.expected = expected;
+  m.details = s.details();
+  m.details["added_tolerance"] = added_why;
+  nlohmann::json runs = nlohmann::json::array();
+  double worst = -INFINITY;
+  for (const Candidate& c : s.used) {
+    const Point p = eval(c);
+    const double allowed = ref.allowed_deviation(expected) + p.added;
+    const double excess = std::isfinite(p.value) ? std::abs(p.value - expected) - allowed : INFINITY;
+    nlohmann::json j = {{"name", c.run->name}, {"size_ratio", c.ratio}, {"tracer_diameter", c.tracer_d},
+                        {"value", std::isfinite(p.value) ? nlohmann::json(p.value) : nlohmann::json(nullptr)},
+                        {"added_tolerance", p.added}, {"within", excess <= 0}};
+    j.update(p.about);
+    runs.push_back(std::move(j));
+    if (excess > worst) {
+      worst = excess;
+      m.measured = p.value;
+      m.added_tolerance = p.added;
+      m.details["worst_run"] = c.run->name;
+    }
+  }
+  m.details["runs"] = runs;
+  return m;
+}
+
+// The size ratio at which a value is largest, over the record's ratios
+// (runs at the same ratio averaged). The record must bracket the reference's
+// interval: a ratio below it, one in it and one above, else not-run.
+Measurement argmax_ratio(const Reference& ref, const Selection& s, const std::function<Point(const Candidate&)>& eval) {
+  const double lo = *ref.value - ref.allowed_deviation(*ref.value), hi = *ref.value + ref.allowed_deviation(*ref.value);
+  std::map<double, std::vector<Point>> by_ratio;
+  for (const Candidate& c : s.used) by_ratio[std::round(c.ratio * 1e6) / 1e6].push_back(eval(c));
+  bool below = false, inside = false, above = false;
+  for (const auto& [ratio, pts] : by_ratio) {
+    below |= ratio < lo - 1e-9;
+    above |= ratio > hi + 1e-9;
+    inside |= ratio >= lo - 1e-9 && ratio <= hi + 1e-9;
+  }
+  nlohmann::json curve = nlohmann::json::array();
+  double best = -INFINITY, best_ratio = NAN, best_se = 0;
+  std::map<double, std::pair<double, double>> mean_se;
+  for (const auto& [ratio, pts] : by_ratio) {
+    double sum = 0, var = 0;
+    for (const Point& p : pts) {
+      sum += p.value;
+      const double se = p.about.contains("standard_error") ? num(p.about["standard_error"]) : 0.0;
+      var += std::isfinite(se) ? se * se : 0.0;
+    }
+    const double mean = sum / double(pts.size()), se = std::sqrt(var) / double(pts.size());
+    mean_se[ratio] = {mean, se};
+    curve.push_back({{"size_ratio", ratio}, {"value", mean}, {"standard_error", se}, {"runs", pts.size()}});
+    if (mean > best) best = mean, best_ratio = ratio, best_se = se;
+  }
+  nlohmann::json details = s.details();
+  details["curve"] = curve;
+  if (!(below && inside && above))
+    throw NotRun(fmt::format("the record's size ratios do not bracket [{:g}, {:g}] (it needs one below, one inside and "
+                             "one above to place the maximum; it has {})",
+                             lo, hi, curve.dump()),
+                 details);
+  // Near ties: ratios whose mean is within twice the combined standard error of the largest.
+  nlohmann::json ties = nlohmann::json::array();
+  for (const auto& [ratio, ms] : mean_se)
+    if (ratio != best_ratio && best - ms.first <= 2 * std::hypot(best_se, ms.second)) ties.push_back(ratio);
+  details["near_ties"] = ties;
+  details["near_ties_rule"] =
+      "ratios whose value is within twice the combined standard error of the largest: the maximum is the argmax of the "
+      "means; a near tie is reported, not resolved";
+  return Measurement{*ref.value, best_ratio, details};
+}
+
+// ---- the claims --------------------------------------------------------------
+
+std::vector<RecordedRun> record() { return load_record(record_dir()); }
+
+// R_t/R of a tumbler run, twice its standard error added.
+Point rt_over_r(const Candidate& c) {
+  Point p;
+  const double R = num(c.run->summary.value("R", nlohmann::json()));
+  p.value = num(c.tracer.value("R_t", nlohmann::json())) / R;
+  add_two_se(p, rt_standard_error(c), 1.0 / R, "R_t_std / sqrt(kept passages)");
+  p.about["R_t_std_over_R"] = num(c.tracer.value("R_t_std", nlohmann::json())) / R;
+  p.about["kept_passages"] = c.tracer.value("kept_passages", 0);
+  return p;
+}
+
+// As rt_over_r, and for a tracer of the other series the paper's own bound on
+// the tracer-size effect (4 % of R_t: tumbler2d_tracer_size_effect_upto6mm).
+std::function<Point(const Candidate&)> rt_over_r_series(double series_tracer) {
+  return [series_tracer](const Candidate& c) {
+    Point p = rt_over_r(c);
+    if (!same(c.tracer_d, series_tracer, 1e-3)) {
+      p.added += kSizeEffect * p.value;
+      p.about["size_allowance"] = kSizeEffect * p.value;
+      p.about["size_allowance_why"] = fmt::format(
+          "a {:.4g} mm tracer against the paper's {:.4g} mm series: \"When the 2 different tracers have the same size "
+          "ratio d_t/d, the resulting positions coincide\" and \"Up to a diameter of d_t=6 mm, R_t are almost "
+          "identical\" (section \"Higher size ratios\"), read as within 4 % (tumbler2d_tracer_size_effect_upto6mm)",
+          1e3 * c.tracer_d, 1e3 * series_tracer);
+    }
+    return p;
+  };
+}
+
+const std::string kTwoSeTumbler =
+    "twice the standard error of R_t/R (R_t_std / sqrt(kept passages) / R), plus for a tracer of the other series "
+    "the paper's 4 % bound on the tracer-size effect";
+
+void add_tumbler2d(std::vector<Claim>& out) {
+  out.push_back({"tumbler2d-periphery-small-ratios",
+                 "2D tumbler of record, d_t/d 1.2 to 3: the tracer is at the periphery, gap (R - d_t/2 - R_t)/d "
+                 "within half a small disk",
+                 "tumbler2d_periphery_small_ratios", "tumbler_rt", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::tumbler2d, 1.2, 3.0, "d_t/d from 1.2 to 3"});
+                   return compare_each(ref, s, [](const Candidate& c) {
+                     Point p;
+                     const double R = num(c.run->summary.value("R", nlohmann::json()));
+                     const double rt = num(c.tracer.value("R_t", nlohmann::json()));
+                     p.value = (R - 0.5 * c.tracer_d - rt) / c.d;
+                     p.about["R_t_over_R"] = rt / R;
+                     p.about["periphery_over_R"] = (R - 0.5 * c.tracer_d) / R;
+                     add_two_se(p, rt_standard_error(c), 1.0 / c.d, "R_t_std / sqrt(kept passages)");
+                     return p;
+                   }, "twice the standard error of R_t (R_t_std / sqrt(kept passages)), in d");
+                 }});
+  out.push_back({"tumbler2d-rt-asymptote",
+                 "2D tumbler of record, d_t/d 16 to 33 (the 3 mm series' largest ratios): R_t/R close to the paper's "
+                 "asymptote 0.55",
+                 "tumbler2d_rt_over_r_asymptote_3mm", "tumbler_rt", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::tumbler2d, 16.0, 33.4, "d_t/d from 16 to 33"});
+                   return compare_each(ref, s, rt_over_r_series(0.003), kTwoSeTumbler);
+                 }});
+  out.push_back({"tumbler2d-rt-largest",
+                 "2D tumbler of record, d_t/d above 33 (the 4.85 mm series beyond the 3 mm one, up to 60): R_t/R "
+                 "remains close to 0.5",
+                 "tumbler2d_rt_over_r_largest", "tumbler_rt", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::tumbler2d, 33.5, 1e9, "d_t/d above 33"});
+                   return compare_each(ref, s, rt_over_r_series(0.00485), kTwoSeTumbler);
+                 }});
+  out.push_back({"tumbler2d-max-ratio",
+                 "2D tumbler of record, 3 mm tracer: R_t/R is largest at d_t/d = 2.5",
+                 "tumbler2d_max_ratio_3mm", "tumbler_rt", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::tumbler2d, 0, 1e9, "the 3 mm tracer", kMaxTracer,
+                                                              [](const Candidate& c) {
+                                                                return same(c.tracer_d, 0.003, 1e-3) ? std::string()
+                                                                                                     : std::string("not the 3 mm series");
+                                                              }});
+                   return argmax_ratio(ref, s, rt_over_r);
+                 }});
+  out.push_back({"tumbler2d-tracer-size-effect",
+                 "2D tumbler of record, the same d_t/d with the 3 mm and another tracer up to 6 mm: R_t within 4 %",
+                 "tumbler2d_tracer_size_effect_upto6mm", "", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::tumbler2d, 0, 1e9, "any size ratio"});
+                   Selection pairs;
+                   pairs.record = s.record;
+                   pairs.left_out = s.left_out;
+                   Measurement m;
+                   m.expected = *ref.value;
+                   m.measured = NAN;
+                   nlohmann::json list = nlohmann::json::array();
+                   double worst = -INFINITY;
+                   for (const Candidate& a : s.used) {
+                     if (!same(a.tracer_d, 0.003, 1e-3)) continue;
+                     for (const Candidate& b : s.used) {
+                       if (same(b.tracer_d, 0.003, 1e-3) || !same(a.ratio, b.ratio, 1e-4)) continue;
+                       const Point pa = rt_over_r(a), pb = rt_over_r(b);
+                       const double v = std::abs(pb.value - pa.value) / pa.value;
+                       const double sa = num(pa.about["standard_error"]), sb = num(pb.about["standard_error"]);
+                       const double added = std::isfinite(sa) && std::isfinite(sb) ? 2 * std::hypot(sa, sb) / pa.value : 0.0;
+                       list.push_back({{"size_ratio", a.ratio}, {"run_3mm", a.run->name}, {"run_other", b.run->name},
+                                       {"other_tracer_diameter", b.tracer_d}, {"relative_difference", v},
+                                       {"added_tolerance", added}});
+                       pairs.of_record.push_back(a.run->origin());
+                       pairs.of_record.push_back(b.run->origin());
+                       const double excess = v - ref.allowed_deviation(m.expected) - added;
+                       if (excess > worst) worst = excess, m.measured = v, m.added_tolerance = added;
+                     }
+                   }
+                   if (list.empty())
+                     throw NotRun(fmt::format("the record ({}) holds no pair of converged 2D tumbler runs at the same "
+                                              "d_t/d with the 3 mm and another tracer up to 6 mm", record_dir()),
+                                  s.details());
+                   m.details = pairs.details();
+                   m.details["pairs"] = list;
+                   m.details["added_tolerance"] = "twice the combined standard error of the two R_t, over R_t(3 mm)";
+                   return m;
+                 }});
+}
+
+void add_tumbler3d(std::vector<Claim>& out) {
+  out.push_back({"tumbler3d-rt-asymptote-exp",
+                 "3D tumbler of record, d_t/d >= 20 (reverse, \"asymptotic\" positions): R_t/R against the 3D "
+                 "experiments' asymptote 0.35, which the paper's 3D simulations match",
+                 "tumbler3d_exp_rt_over_r_asymptote", "tumbler_rt", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::tumbler3d, 20.0, 1e9, "d_t/d >= 20"});
+                   return compare_each(ref, s, rt_over_r,
+                                       "twice the standard error of R_t/R (R_t_std / sqrt(kept passages) / R); the "
+                                       "experiment's own scatter is not printed and is not added");
+                 }});
+  out.push_back({"tumbler3d-max-ratio", "3D tumbler of record: R_t/R is largest at d_t/d between 1.5 and 2",
+                 "tumbler3d_max_ratio", "tumbler_rt", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::tumbler3d, 0, 1e9, "any size ratio"});
+                   return argmax_ratio(ref, s, rt_over_r);
+                 }});
+}
+
+// h of an incline run [m], twice its batch-means standard error added.
+Point incline_h(const Candidate& c) {
+  Point p;
+  p.value = num(c.tracer.value("h", nlohmann::json()));
+  add_two_se(p, h_standard_error(c), 1.0, "batch means of the record's tracers.csv after the transient");
+  p.about["h_std"] = c.tracer.value("h_std", nlohmann::json());
+  p.about["h_max"] = c.run->summary.value("h_max", nlohmann::json());
+  p.about["domain_d"] = num(c.run->scene("incline", "length"));
+  return p;
+}
+
+std::function<Point(const Candidate&)> scaled(std::function<Point(const Candidate&)> f,
+                                               std::function<double(const Candidate&)> scale) {
+  return [f, scale](const Candidate& c) {
+    Point p = f(c);
+    const double k = scale(c);
+    p.value *= k;
+    p.added *= k;
+    if (p.about.contains("standard_error") && p.about["standard_error"].is_number())
+      p.about["standard_error"] = p.about["standard_error"].get<double>() * k;
+    return p;
+  };
+}
+
+const std::string kTwoSeIncline =
+    "twice the batch-means standard error of h (10 batches of the tracer's z after its transient, from the record's "
+    "tracers.csv; nothing added when the record has no trajectory)";
+
+std::string released_at_surface(const Candidate& c) {
+  const auto release = c.run->scene("tracers", "release");
+  return release == "surface" ? "" : "released at " + release.dump() + ": the paper's sinking tracer starts at the surface";
+}
+
+void add_nath3d(std::vector<Claim>& out) {
+  out.push_back({"nath3d-max-ratio", "thin 3D incline of record (nath3d): h is largest at d_t/d between 1.5 and 1.8",
+                 "incline3d_max_ratio", "nath3d", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::nath3d, 0, 1e9, "any size ratio"});
+                   return argmax_ratio(ref, s, incline_h);
+                 }});
+  out.push_back({"nath3d-asymptote",
+                 "thin 3D incline of record, d_t/d above 6: h/h_max (h from the sticky plane z = 0, h_max the "
+                 "measured free surface) close to 1/2",
+                 "incline3d_thin_asymptote_h_over_hmax", "nath3d", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::nath3d, 6.001, 1e9, "d_t/d above 6"});
+                   return compare_each(ref, s, scaled(incline_h, [](const Candidate& c) {
+                                         return 1.0 / num(c.run->summary.value("h_max", nlohmann::json()));
+                                       }),
+                                       kTwoSeIncline + ", over h_max");
+                 }});
+  out.push_back({"nath3d-dt8-h",
+                 "thin 3D incline of record, d_t/d = 8: h (from the sticky plane z = 0) close to 0.05 m",
+                 "incline3d_dt8_h", "nath3d", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::nath3d, 8.0, 8.0, "d_t/d = 8"});
+                   return compare_each(ref, s, incline_h, kTwoSeIncline);
+                 }});
+  out.push_back({"nath3d-reverse-depth-range",
+                 "thin 3D incline of record, d_t/d 5 to 12: h (from z = 0) between 9 and 10.2 d",
+                 "incline3d_reverse_depth_range", "nath3d", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::nath3d, 5.0, 12.0, "d_t/d from 5 to 12"});
+                   return compare_each(ref, s, scaled(incline_h, [](const Candidate& c) { return 1.0 / c.d; }),
+                                       kTwoSeIncline + ", in d");
+                 }});
+  for (int ratio : {8, 12}) {
+    out.push_back({fmt::format("nath3d-vsink-dt{}", ratio),
+                   fmt::format("thin 3D incline of record, d_t/d = {}, released at the surface: constant sinking "
+                               "velocity (slope of z(t) between the 10 % and 90 % passages)", ratio),
+                   fmt::format("incline3d_vsink_dt{}", ratio), "", [ratio](const Reference& ref) {
+                     const Selection s = select_runs({Kind::nath3d, double(ratio), double(ratio),
+                                                                fmt::format("d_t/d = {}, released at the surface", ratio),
+                                                                kMaxTracer, released_at_surface});
+                     return compare_each(ref, s, [](const Candidate& c) {
+                       Point p;
+                       p.value = num(c.tracer.value("v_sink", nlohmann::json()));
+                       add_two_se(p, num(c.tracer.value("v_sink_stderr", nlohmann::json())), 1.0,
+                                  "the least-squares slope's standard error (v_sink_stderr)");
+                       return p;
+                     }, "twice the least-squares standard error of the slope (v_sink_stderr in summary.json)");
+                   }});
+  }
+  for (int ratio : {8, 12}) {
+    out.push_back({fmt::format("nath3d-settling-distance-dt{}", ratio),
+                   fmt::format("thin 3D incline of record, d_t/d = {}, released at the surface: horizontal distance "
+                               "travelled until the 90 % passage to h, in d", ratio),
+                   fmt::format("incline3d_settle_dist_dt{}_thin", ratio), "", [ratio](const Reference& ref) {
+                     const Selection s = select_runs({Kind::nath3d, double(ratio), double(ratio),
+                                                                fmt::format("d_t/d = {}, released at the surface", ratio),
+                                                                kMaxTracer, released_at_surface});
+                     return compare_each(ref, s, [](const Candidate& c) {
+                       Point p;
+                       p.value = num(c.tracer.value("settling_distance_d", nlohmann::json()));
+                       p.about["settling_time"] = c.tracer.value("settling_time", nlohmann::json());
+                       return p;
+                     }, "nothing: one run, no run-to-run spread; the paper judges \"stationary\" by eye, we take the "
+                        "90 % passage (README, settling_distance_d)");
+                   }});
+  }
+}
+
+// ---- figures -----------------------------------------------------------------
+
+// Rows: series, size_ratio, value, std, x_lo, x_hi, y_lo, y_hi. Points (the
+// record's runs) have no box; reference rows are boxes (value +- tolerance,
+// over the ratios the statement covers) with their centre as the point.
+std::vector<std::string> figure_columns() { return {"series", "size_ratio", "value", "std", "x_lo", "x_hi", "y_lo", "y_hi"}; }
+
+std::vector<double> point_row(double series, double x, double y, double sd) { return {series, x, y, sd, NAN, NAN, NAN, NAN}; }
+std::vector<double> box_row(double series, double x_lo, double x_hi, double y_lo, double y_hi) {
+  return {series, 0.5 * (x_lo + x_hi), 0.5 * (y_lo + y_hi), NAN, x_lo, x_hi, y_lo, y_hi};
+}
+
+// The reference's interval [value - tol, value + tol] (nullopt when absent).
+std::optional<std::pair<double, double>> interval(const ReferenceSet& refs, const std::string& id) {
+  auto it = refs.find(id);
+  if (it == refs.end() || !it->second.value) return std::nullopt;
+  const double v = *it->second.value, t = it->second.allowed_deviation(v);
+  return std::pair{v - t, v + t};
+}
+
+ReferenceSet references_of(const TierResult& r) {
+  try {
+    return load_reference_folder(r.reference_path);
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+std::vector<RecordedRun> record_or_empty(std::string& problem) {
+  try {
+    return record();
+  } catch (const std::exception& e) {
+    problem = e.what();
+    return {};
+  }
+}
+
+// Series of the tumbler figure: 1 2D with the 3 mm tracer, 2 2D with another
+// tracer (4.85 mm), 3 3D, 4 not converged (any); 11.. the paper's values.
+Table tumbler_table(const TierResult& r) {
+  Table t;
+  t.columns = figure_columns();
+  std::string problem;
+  for (const RecordedRun& run : record_or_empty(problem)) {
+    const bool two = is_kind(run, Kind::tumbler2d), three = is_kind(run, Kind::tumbler3d);
+    if ((!two && !three) || !scene_mismatch(run, two ? Kind::tumbler2d : Kind::tumbler3d).empty()) continue;
+    const nlohmann::json tr = run.tracer();
+    if (!tr.is_object()) continue;
+    const double R = num(run.summary.value("R", nlohmann::json()));
+    const double series = !tr.value("converged", false) ? 4 : three ? 3 : same(num(tr["diameter"]), 0.003, 1e-3) ? 1 : 2;
+    t.rows.push_back(point_row(series, num(tr["size_ratio"]), num(tr.value("R_t", nlohmann::json())) / R,
+                               num(tr.value("R_t_std", nlohmann::json())) / R));
+  }
+  const ReferenceSet refs = references_of(r);
+  const double R = kDrumD / 2;
+  if (auto y = interval(refs, "tumbler2d_rt_over_r_asymptote_3mm")) t.rows.push_back(box_row(11, 16, 33.3, y->first, y->second));
+  if (auto y = interval(refs, "tumbler2d_rt_over_r_largest")) t.rows.push_back(box_row(12, 33.3, 60, y->first, y->second));
+  if (auto x = interval(refs, "tumbler2d_max_ratio_3mm")) t.rows.push_back(box_row(13, x->first, x->second, 0, 1));
+  if (auto g = interval(refs, "tumbler2d_periphery_small_ratios")) {
+    // 3 mm tracer: periphery (R - d_t/2)/R, the gap's band in d at the ratio's ends (d = 2.5 mm at 1.2, 1 mm at 3).
+    const double dt = 0.003, top = (R - dt / 2) / R;
+    t.rows.push_back(box_row(14, 1.2, 3.0, top - g->second * (dt / 1.2) / R, top - g->first * (dt / 1.2) / R));
+  }
+  if (auto y = interval(refs, "tumbler3d_exp_rt_over_r_asymptote")) t.rows.push_back(box_row(15, 20, 33, y->first, y->second));
+  if (auto x = interval(refs, "tumbler3d_max_ratio")) t.rows.push_back(box_row(16, x->first, x->second, 0, 1));
+  return t;
+}
+
+// Series of the nath3d figure: 1 20d x 20d, 2 40d x 40d, 3 not converged;
+// 11.. the paper's values.
+Table nath3d_table(const TierResult& r) {
+  Table t;
+  t.columns = figure_columns();
+  std::string problem;
+  for (const RecordedRun& run : record_or_empty(problem)) {
+    if (!is_kind(run, Kind::nath3d) || !scene_mismatch(run, Kind::nath3d).empty()) continue;
+    const nlohmann::json tr = run.tracer();
+    if (!tr.is_object()) continue;
+    const double series = !tr.value("converged", false) ? 3 : num(run.scene("incline", "length")) == 40 ? 2 : 1;
+    t.rows.push_back(point_row(series, num(tr["size_ratio"]), num(tr.value("h", nlohmann::json())),
+                               num(tr.value("h_std", nlohmann::json()))));
+  }
+  const ReferenceSet refs = references_of(r);
+  if (auto x = interval(refs, "incline3d_max_ratio")) t.rows.push_back(box_row(11, x->first, x->second, 0, kThinHmax));
+  if (auto y = interval(refs, "incline3d_thin_asymptote_h_over_hmax"))
+    t.rows.push_back(box_row(12, 6, 12, y->first * kThinHmax, y->second * kThinHmax));
+  if (auto y = interval(refs, "incline3d_dt8_h")) t.rows.push_back(box_row(13, 7.85, 8.15, y->first, y->second));
+  if (auto y = interval(refs, "incline3d_reverse_depth_range"))
+    t.rows.push_back(box_row(14, 5, 12, y->first * kInclineD, y->second * kInclineD));
+  return t;
+}
+
+// Which runs of record a figure draws, with their revision and date, and
+// which cases of its sweep are still missing.
+std::string record_findings(Kind a, Kind b, const std::string& sweep_file) {
+  std::string problem;
+  const std::vector<RecordedRun> runs = record_or_empty(problem);
+  std::string md = fmt::format("Results of record from `{}`:\n\n", record_dir());
+  if (!problem.empty()) md += "The record cannot be read: " + problem + "\n\n";
+  std::set<double> present;
+  int n = 0;
+  for (const RecordedRun& run : runs) {
+    const bool kind_a = is_kind(run, a), kind_b = is_kind(run, b);
+    if (!kind_a && !kind_b) continue;
+    const std::string mismatch = scene_mismatch(run, kind_a ? a : b);
+    const nlohmann::json tr = run.tracer();
+    const double ratio = tr.is_object() ? num(tr["size_ratio"]) : NAN;
+    if (mismatch.empty() && tr.is_object()) present.insert(std::round(ratio * 1e6) / 1e6);
+    const nlohmann::json o = run.origin();
+    const std::string state = !mismatch.empty()   ? "not drawn: " + mismatch
+                              : !tr.is_object()     ? std::string("not drawn: no tracer")
+                              : tr.value("converged", false) ? std::string("converged")
+                                                             : std::string("drawn open: not converged");
+    const std::string what = a == Kind::nath3d ? "" : run.scene("scene", "dimension") == 2 ? "2D, " : "3D, ";
+    md += fmt::format("- `{}`: {}d_t/d = {:g}, {}; granseg {}, finished {}\n", run.name, what, ratio, state,
+                      o["git_revision"].get<std::string>(), o["finished_at"].get<std::string>());
+    ++n;
+  }
+  if (n == 0) md += "- none: the figure shows the paper's values only (file runs with `granseg record`).\n";
+  if (!sweep_file.empty() && fs::exists(sweep_file)) {
+    try {
+      std::vector<std::string> missing;
+      for (const SweepCase& c : load_sweep(sweep_file).cases)
+        for (const std::string& set : c.sets)
+          if (set.starts_with("scene.size_ratio=")) {
+            const double v = std::stod(set.substr(17));
+            if (!present.contains(std::round(v * 1e6) / 1e6)) missing.push_back(fmt::format("{:g}", v));
+          }
+      md += fmt::format("\nCases of `{}` not yet of record: {}.\n",
+                        fs::path(sweep_file).lexically_relative(GRANSEG_SOURCE_DIR).string(),
+                        missing.empty() ? std::string("none") : fmt::format("{}", fmt::join(missing, ", ")));
+    } catch (const std::exception& e) {
+      md += fmt::format("\nThe sweep file {} cannot be read: {}\n", sweep_file, e.what());
+    }
+  }
+  return md;
+}
+
+}  // namespace
+
+void add_paper_claims(Tier tier, std::vector<Claim>& out) {
+  if (tier != Tier::paper) return;
+  add_tumbler2d(out);
+  add_tumbler3d(out);
+  add_nath3d(out);
+}
+
+void add_paper_figures(Tier tier, std::vector<Figure>& out) {
+  if (tier != Tier::paper) return;
+  out.push_back({"tumbler_rt", "tumbler_rt.gp", "tumbler: R_t/R against d_t/d, results of record and the paper",
+                 "Relative radial position R_t/R of the tracer in the half-filled tumbler (D = 48.5 mm, 15 rpm) "
+                 "against d_t/d, from the results of record (error bars: R_t's standard deviation over the kept "
+                 "passages; open symbols: not converged), with the paper's stated values as boxes (value +- "
+                 "tolerance over the ratios each statement covers; paper Figs. tambnath, tambour_2DFin, "
+                 "tambour3dfin).",
+                 tumbler_table, [](const TierResult&) {
+                   return record_findings(Kind::tumbler2d, Kind::tumbler3d, "");
+                 }});
+  out.push_back({"nath3d", "nath3d.gp", "thin 3D incline (nath3d): h against d_t/d, results of record and the paper",
+                 "Equilibrium height h of the tracer centre above the sticky plane z = 0 on the thin 3D incline "
+                 "(h_max = 0.112 m, 23 deg) against d_t/d, from the results of record (error bars: h_std; open: "
+                 "not converged), with the free surface h_max = 0.112 m and the paper's stated values as boxes "
+                 "(paper Fig. nath3d).",
+                 nath3d_table, [](const TierResult&) {
+                   return record_findings(Kind::nath3d, Kind::nath3d,
+                                          std::string(GRANSEG_SOURCE_DIR) + "/experiments/sweeps/nath3d.toml");
+                 }});
+}
+
+}  // namespace granseg::validation
