@@ -17,6 +17,7 @@
 #include "dem/dem_system.hpp"
 #include "io/checkpoint.hpp"
 #include "io/input_error.hpp"
+#include "io/scene_file.hpp"
 #include "scene/incline.hpp"
 #include "scene/model_factory.hpp"
 
@@ -367,4 +368,17 @@ BOOST_AUTO_TEST_CASE(same_seed_same_results_other_seed_differs) {
   BOOST_TEST(identical_tables(a, b));
   s.run.seed += 1;
   BOOST_TEST(!identical_tables(a, run_incline(s, {})));
+}
+
+// A resumed run may change its output intervals and its thread count, not its physics.
+BOOST_AUTO_TEST_CASE(resume_allows_intervals_and_threads_only) {
+  granseg::SceneDescription a = granseg::parse_scene("[scene]\ntype = \"incline\"\ndimension = 2\n", "a.toml");
+  granseg::SceneDescription b = a;
+  b.run.threads = 2;
+  b.run.checkpoint_interval = 2 * a.run.checkpoint_interval;
+  BOOST_TEST(!granseg::first_scene_difference(granseg::resolved_scene_json(b), granseg::resolved_scene_json(a)));
+  b.slope_deg = a.slope_deg + 1;
+  const auto diff = granseg::first_scene_difference(granseg::resolved_scene_json(b), granseg::resolved_scene_json(a));
+  BOOST_TEST_REQUIRE(diff.has_value());
+  BOOST_TEST(diff->key == "scene.slope_deg");
 }

@@ -113,7 +113,8 @@ CheckpointHeader read_checkpoint_header(ArchiveReader& ar) {
 }
 
 bool key_may_change_on_resume(std::string_view dotted_key) {
-  return dotted_key == "run.progress_interval" || dotted_key == "run.checkpoint_interval";
+  return dotted_key == "run.progress_interval" || dotted_key == "run.checkpoint_interval" ||
+         dotted_key == "run.threads";
 }
 
 std::optional<SceneDifference> first_scene_difference(const nlohmann::json& here, const nlohmann::json& checkpoint) {

@@ -58,7 +58,9 @@ void write_checkpoint_header(ArchiveWriter& ar, const CheckpointHeader& header);
 CheckpointHeader read_checkpoint_header(ArchiveReader& ar);
 
 // Keys that may change between a run and its resumption: they do not touch
-// the results (run.progress_interval, run.checkpoint_interval).
+// the results (run.progress_interval, run.checkpoint_interval), or only at
+// round-off (run.threads: a long run can move to more cores; from then on it
+// differs at round-off from one that kept its thread count).
 bool key_may_change_on_resume(std::string_view dotted_key);
 
 struct SceneDifference {
