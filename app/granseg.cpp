@@ -1,6 +1,7 @@
 // granseg command line: run a scene, prepare an initial state, benchmark.
 //   granseg run SCENE.toml --out DIR [--set key=value ...] [--overwrite] [--resume]
 //   granseg prepare SCENE.toml --data FILE.data [--set key=value ...]
+//   granseg tile FILE.data --times NX NY --out BIG.data
 //   granseg bench incline3d-thin|tumbler2d|tumbler3d [--out DIR] [--steps N]
 //   granseg pack --dim 2|3 --beads N [--fraction PHI | --jam] --out FILE.vtp [--data FILE.data]
 //   granseg record RUN_DIR --name NAME [--into DIR]
@@ -17,6 +18,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <vector>
 
@@ -244,6 +246,8 @@ void write_bench(const std::string& out_dir, const std::string& name, int thread
   js["threads"] = threads;
   js["git_revision"] = build_info::git_revision;
   js["compiler"] = build_info::compiler;
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) == 0) js["peak_rss_kb"] = usage.ru_maxrss;  // Linux: KiB
   const std::string suffix = threads > 1 ? "-granseg-" + std::to_string(threads) + "threads" : "-granseg";
   write_json((fs::path(out_dir) / (name + suffix + ".json")).string(), js);
   std::cout << js.dump() << "\n";
@@ -275,7 +279,7 @@ int bench_command(const std::string& name, const std::string& out_dir, std::uint
   const fs::path scene_path = fs::path(GRANSEG_SOURCE_DIR) / "experiments" / "bench" / (name + ".toml");
   if (!fs::exists(scene_path))
     throw InputError(scene_path.string(), "",
-                     "no such benchmark '" + name + "' (known: incline3d-thin, tumbler2d, tumbler3d, edmd-hs)");
+                     "no such benchmark '" + name + "' (known: edmd-hs and the scene files of experiments/bench/)");
   SceneDescription scene = load_scene(scene_path.string(), {});
   scene.run.threads = threads;
   if (scene.type == SceneType::tumbler) {
@@ -285,8 +289,10 @@ int bench_command(const std::string& name, const std::string& out_dir, std::uint
     return 0;
   }
   const std::string data_path = (fs::path(out_dir) / (name + ".data")).string();
+  bool prepared_here = false;  // then the peak memory includes the preparation
   if (!fs::exists(data_path)) {
     std::cerr << "preparing the settled bed (once; kept in " << data_path << ")\n";
+    prepared_here = true;
     RunHooks hooks;
     hooks.progress = print_progress;
     write_lammps_data(data_path, prepare_incline(scene, hooks));
@@ -297,6 +303,7 @@ int bench_command(const std::string& name, const std::string& out_dir, std::uint
   scene.initial.tracer_types = {3};
   nlohmann::json js = timing_json(time_incline_flow(scene, 200, steps));
   js["data_file"] = data_path;
+  js["prepared_in_this_run"] = prepared_here;
   write_bench(out_dir, name, threads, js);
   return 0;
 }
@@ -337,8 +344,16 @@ int main(int argc, char** argv) {
   prepare->add_option("--data", data_path, "LAMMPS data file to write")->required();
   prepare->add_option("--set", sets, "override a scene key: dotted.key=value (repeatable)");
 
+  std::string tile_in, tile_out;
+  std::vector<int> tile_times;
+  auto* tile = app.add_subcommand("tile", "repeat a settled periodic bed (LAMMPS data) along x and y");
+  tile->add_option("data", tile_in, "LAMMPS data file to repeat")->required()->check(CLI::ExistingFile);
+  tile->add_option("--times", tile_times, "copies along x and along y")->required()->expected(2)->check(
+      CLI::Range(1, 1000));
+  tile->add_option("--out", tile_out, "LAMMPS data file to write")->required();
+
   auto* bench = app.add_subcommand("bench", "time a benchmark case");
-  bench->add_option("case", bench_name, "benchmark: incline3d-thin, tumbler2d, tumbler3d, edmd-hs")->required();
+  bench->add_option("case", bench_name, "benchmark: edmd-hs, or a scene of experiments/bench/ (incline3d-thin, incline3d-scale, tumbler2d, ...)")->required();
   bench->add_option("--out", bench_out, "where the settled state and the figures go");
   bench->add_option("--steps", bench_steps, "timed steps (edmd-hs: timed collisions, use ~5e6)");
   bench->add_option("--threads", bench_threads, "threads of the DEM step")->check(CLI::Range(1, 64));
@@ -357,6 +372,17 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_command(scene_path, out_dir, sets, run_options);
     if (*prepare) return prepare_command(scene_path, data_path, sets);
+    if (*tile) {
+      LammpsData tiled;
+      try {
+        tiled = tile_periodic(read_lammps_data(tile_in), tile_times[0], tile_times[1]);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(tile_in, "", e.what());
+      }
+      write_lammps_data(tile_out, tiled);
+      std::cout << "wrote " << tiled.atoms.size() << " atoms to " << tile_out << "\n";
+      return 0;
+    }
     if (*bench) return bench_command(bench_name, bench_out, bench_steps, bench_threads);
     if (*compacity) return run_compacity_command(*compacity);
     if (*sweep) return run_sweep_command(*sweep);

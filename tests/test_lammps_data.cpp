@@ -1,9 +1,11 @@
 #define BOOST_TEST_MODULE lammps_data
 #include <boost/test/unit_test.hpp>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -161,4 +163,34 @@ BOOST_AUTO_TEST_CASE(structural_errors_are_reported) {
   BOOST_TEST(has(read_error(dir.write("i.data", "t\n\n1 bonds\n")), "line 3: unsupported header line '1 bonds'"));
   BOOST_TEST(has(read_error(dir.write("j.data", "t\n\n0 1 xlo xhi\n")), "the header has no 'N atoms' line"));
   BOOST_TEST(has(read_error((dir.path / "missing.data").string()), "cannot open the LAMMPS data file"));
+}
+
+BOOST_AUTO_TEST_CASE(tiling_repeats_the_bed_along_x_and_y) {
+  granseg::LammpsData d;
+  d.lo = {0, 0, 0}, d.hi = {2, 3, 5};
+  d.atom_types = 2;
+  d.atoms = {{.id = 4, .type = 1, .diameter = 0.5, .density = 1, .x = {0.5, 0.25, 1}, .v = {1, 2, 3}},
+             {.id = 7, .type = 2, .diameter = 0.4, .density = 1, .x = {1.9, 2.9, 0.2}, .image = {1, -1, 0}}};
+  const granseg::LammpsData t = granseg::tile_periodic(d, 2, 3);
+  BOOST_TEST(t.atoms.size() == 12u);
+  BOOST_TEST(t.hi[0] == 4.0);
+  BOOST_TEST(t.hi[1] == 9.0);
+  BOOST_TEST(t.hi[2] == 5.0);
+  std::set<std::int64_t> ids;
+  for (const auto& a : t.atoms) {
+    ids.insert(a.id);
+    BOOST_TEST((a.image == std::array<int, 3>{}));
+    BOOST_TEST((a.x[0] >= t.lo[0] && a.x[0] < t.hi[0] && a.x[1] >= t.lo[1] && a.x[1] < t.hi[1]));
+  }
+  BOOST_TEST(ids.size() == 12u);  // no id twice
+  // Copy (a, b) = (1, 2) of the first atom: shifted by (2, 6), velocity and size kept.
+  const auto& c = t.atoms[(2 * 2 + 1) * 2];
+  BOOST_TEST(c.x[0] == 2.5);
+  BOOST_TEST(c.x[1] == 6.25);
+  BOOST_TEST(c.x[2] == 1.0);
+  BOOST_TEST(c.v[1] == 2.0);
+  BOOST_TEST(c.diameter == 0.5);
+  BOOST_CHECK_THROW(granseg::tile_periodic(d, 0, 1), std::invalid_argument);
+  d.atoms[0].x[0] = 2.0;  // on the upper face: outside the half-open box
+  BOOST_CHECK_THROW(granseg::tile_periodic(d, 2, 2), std::invalid_argument);
 }

@@ -233,4 +233,33 @@ void write_lammps_data(const std::string& path, const LammpsData& data) {
   });
 }
 
+LammpsData tile_periodic(const LammpsData& data, int nx, int ny) {
+  if (nx < 1 || ny < 1)
+    throw std::invalid_argument("tile counts must be at least 1, got " + std::to_string(nx) + " x " + std::to_string(ny));
+  const double lx = data.hi[0] - data.lo[0], ly = data.hi[1] - data.lo[1];
+  std::int64_t max_id = 0;
+  for (const auto& a : data.atoms) {
+    for (int k = 0; k < 2; ++k)
+      if (a.x[k] < data.lo[k] || a.x[k] >= data.hi[k])
+        throw std::invalid_argument("atom " + std::to_string(a.id) + " lies outside the box along " + "xy"[k] +
+                                    ": wrap it first");
+    max_id = std::max(max_id, a.id);
+  }
+  LammpsData out = data;
+  out.hi[0] = data.lo[0] + nx * lx;
+  out.hi[1] = data.lo[1] + ny * ly;
+  out.atoms.clear();
+  out.atoms.reserve(data.atoms.size() * std::size_t(nx) * std::size_t(ny));
+  for (int b = 0; b < ny; ++b)
+    for (int a = 0; a < nx; ++a)
+      for (ParticleRecord r : data.atoms) {
+        r.x[0] += a * lx;
+        r.x[1] += b * ly;
+        r.id += std::int64_t(a + b * nx) * max_id;
+        r.image = {};
+        out.atoms.push_back(r);
+      }
+  return out;
+}
+
 }  // namespace granseg

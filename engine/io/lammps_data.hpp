@@ -40,4 +40,12 @@ LammpsData read_lammps_data(const std::string& path);
 // path, so a reader never sees half a file. Throws std::runtime_error on I/O failure.
 void write_lammps_data(const std::string& path, const LammpsData& data);
 
+// The state repeated nx times along x and ny times along y, periodic axes of
+// a bed whose beads all lie inside the box: copy (a, b) is shifted by
+// (a Lx, b Ly) and its ids by (a + b nx) times the largest id; image flags are
+// reset (every copy lies inside the larger box). A settled periodic bed tiles
+// into a larger settled bed with no seam. Throws std::invalid_argument for a
+// count below 1 or a bead outside the box.
+LammpsData tile_periodic(const LammpsData& data, int nx, int ny);
+
 }  // namespace granseg
