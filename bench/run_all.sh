@@ -1,25 +1,36 @@
 #!/usr/bin/env bash
-# granseg vs LAMMPS on the thin 3D incline (20d x 20d x 18.7d, 23 degrees).
+# Every benchmark, side by side with LAMMPS where it runs the same scene.
 #
 #   bench/run_all.sh            (make bench: builds and installs LAMMPS first)
 #
-# (a) build/app/granseg bench incline3d-thin writes the settled scene as a
-#     LAMMPS data file and its own timing (results/bench/incline3d-thin-granseg.json);
-# (b) LAMMPS runs the same data file for the same number of steps
-#     (results/bench/incline3d-thin-lammps.json);
-# (c) results/bench/incline3d-thin.json combines both with the ratio
-#     granseg/lammps of particle-steps per second, the machine, revision, date.
-# Environment: BUILD_DIR (build dir, default build), BENCH_OUT (default results/bench),
-# LAMMPS_NPROCS (MPI ranks for LAMMPS, default 1), BENCH_STEPS (step count when
-# the granseg JSON has no "steps" field, default 2000).
+# (a) granseg bench CASE for each DEM case of experiments/bench/ and edmd-hs:
+#     results/bench/CASE-granseg.json (the incline cases also keep their
+#     settled bed as results/bench/CASE.data, prepared once; incline3d-scale's
+#     is incline3d-thin's repeated 3 x 3 by `granseg tile`);
+# (b) the thin incline with 2 threads: CASE-granseg-2threads.json;
+# (c) LAMMPS gran/hooke/history on the same data files for the two
+#     constant-stiffness inclines (thin, ~7,800 beads; scale, ~70,000):
+#     CASE-lammps.json, and CASE.json with both and their ratio;
+# (d) results/bench/summary.json: the ratios the performance targets are
+#     stated in (README "Performance"), with the machine and the revision.
+# Peak memory: granseg reports its own (getrusage); LAMMPS's is read with GNU
+# time. Memory is compared per bead as the slope between the two incline
+# sizes, so that fixed costs (libraries, MPI) cancel; the granseg figures are
+# from a run that read its bed from the data file, not one that prepared it.
+# Environment: BUILD_DIR (default build), BENCH_OUT (default results/bench),
+# BENCH_STEPS (timed steps of each DEM case, default 5000), LAMMPS_NPROCS
+# (default 1), BENCH_CASES (DEM cases to run, default all of experiments/bench/).
 # Plain bash/awk on purpose: no jq or python on CI machines.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 build=${BUILD_DIR:-build}
 out=${BENCH_OUT:-results/bench}
-case_name=incline3d-thin
+steps=${BENCH_STEPS:-5000}
 nprocs=${LAMMPS_NPROCS:-1}
+# incline3d-thin first: incline3d-scale is its bed repeated 3 x 3.
+cases=${BENCH_CASES:-incline3d-thin $(cd experiments/bench && ls *.toml | sed 's/\.toml$//' | grep -vx incline3d-thin | tr '\n' ' ')}
+lammps_cases="incline3d-thin incline3d-scale"
 mkdir -p "$out"
 
 # First number stored under "KEY" in a JSON file (flat keys, as our files are).
@@ -27,38 +38,83 @@ json_num() {
   grep -o "\"$2\"[[:space:]]*:[[:space:]]*[-+0-9.eE]*" "$1" | head -n 1 | sed 's/.*:[[:space:]]*//'
 }
 json_str() { printf '"%s"' "$(printf '%s' "$1" | sed 's/\\/\\\\/g; s/"/\\"/g' | tr -d '\n\r\t')"; }
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (a == "" || b == "" || b == 0) print "null"; else printf "%.4g", a / b }'; }
+granseg() { "$build/app/granseg" "$@"; }
 
-echo "== (a) granseg bench $case_name"
-"$build/app/granseg" bench "$case_name" --out "$out"
-gs_json="$out/$case_name-granseg.json"
-data="$out/$case_name.data"
-[[ -r "$gs_json" && -r "$data" ]] || { echo "run_all.sh: granseg did not write $gs_json and $data" >&2; exit 1; }
-gs_rate=$(json_num "$gs_json" particle_steps_per_second)
-[[ -n "$gs_rate" ]] || { echo "run_all.sh: no particle_steps_per_second in $gs_json" >&2; exit 1; }
-steps=$(json_num "$gs_json" steps)
-steps=${steps:-${BENCH_STEPS:-2000}}
+echo "== (a) granseg, one thread, $steps steps per DEM case"
+for c in $cases; do
+  echo "-- $c"
+  if [[ $c == incline3d-scale && ! -e "$out/$c.data" && -e "$out/incline3d-thin.data" ]]; then
+    granseg tile "$out/incline3d-thin.data" --times 3 3 --out "$out/$c.data"
+  fi
+  granseg bench "$c" --out "$out" --steps "$steps"
+  # A bed prepared in this run counts its preparation in the peak memory: time it again.
+  if grep -q '"prepared_in_this_run":[[:space:]]*true' "$out/$c-granseg.json" 2>/dev/null; then
+    granseg bench "$c" --out "$out" --steps "$steps"
+  fi
+done
+echo "-- edmd-hs"
+granseg bench edmd-hs --out "$out" --steps 5000000
 
-echo "== (b) LAMMPS on $data, $steps steps, $nprocs proc(s)"
-lmp_json="$out/$case_name-lammps.json"
-bash bench/run_lammps.sh "$data" "$steps" "$nprocs" >"$lmp_json"
-cat "$lmp_json"
-lmp_rate=$(json_num "$lmp_json" particle_steps_per_second)
+echo "== (b) granseg, two threads: incline3d-thin"
+granseg bench incline3d-thin --out "$out" --steps "$steps" --threads 2
 
-echo "== (c) $out/$case_name.json"
+echo "== (c) LAMMPS on the same beds, $nprocs proc(s)"
 revision=$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
 if [[ $revision != unknown && -n $(git status --porcelain --untracked-files=no 2>/dev/null) ]]; then
   revision+="-dirty"
 fi
 cpu=$(awk -F': *' '/^model name/ {print $2; exit}' /proc/cpuinfo 2>/dev/null || true)
-ratio=$(awk -v a="$gs_rate" -v b="$lmp_rate" 'BEGIN {printf "%.4g", a / b}')
+machine=$(printf '{"uname": %s, "nproc": %s, "cpu_model": %s}' \
+  "$(json_str "$(uname -a)")" "$(nproc)" "$(json_str "${cpu:-unknown}")")
+for c in $lammps_cases; do
+  gs_json="$out/$c-granseg.json" data="$out/$c.data" lmp_json="$out/$c-lammps.json"
+  [[ -r "$gs_json" && -r "$data" ]] || { echo "run_all.sh: no $gs_json or $data (is $c in BENCH_CASES?)" >&2; continue; }
+  bash bench/run_lammps.sh "$data" "$steps" "$nprocs" >"$lmp_json"
+  cat "$lmp_json"
+  {
+    printf '{\n  "case": "%s",\n  "date": "%s",\n  "git_revision": %s,\n' \
+      "$c" "$(date -u +%Y-%m-%dT%H:%M:%SZ)" "$(json_str "$revision")"
+    printf '  "machine": %s,\n  "steps": %s,\n' "$machine" "$steps"
+    printf '  "ratio_granseg_over_lammps": %s,\n' \
+      "$(ratio "$(json_num "$gs_json" particle_steps_per_second)" "$(json_num "$lmp_json" particle_steps_per_second)")"
+    printf '  "granseg": %s,\n  "lammps": %s\n}\n' "$(cat "$gs_json")" "$(cat "$lmp_json")"
+  } >"$out/$c.json"
+done
+
+echo "== (d) $out/summary.json"
+rate() { [[ -r "$out/$1.json" ]] && json_num "$out/$1.json" "${2:-particle_steps_per_second}" || true; }
+or_null() { local v; v=$(rate "$@"); echo "${v:-null}"; }
+per_bead_kb() {  # peak-memory slope between the thin and the scale incline [KiB per bead]
+  local a b
+  a=$(rate "$1" peak_rss_kb) b=$(rate "$2" peak_rss_kb)
+  local na nb
+  na=$(rate "$1" atoms) nb=$(rate "$2" atoms)
+  awk -v a="$a" -v b="$b" -v na="$na" -v nb="$nb" \
+    'BEGIN { if (a == "" || b == "" || nb == na) print "null"; else printf "%.4g", (b - a) / (nb - na) }'
+}
+thin=$(rate incline3d-thin-granseg) thin2=$(rate incline3d-thin-granseg-2threads)
+scale=$(rate incline3d-scale-granseg)
 {
-  printf '{\n  "case": "%s",\n  "date": "%s",\n  "git_revision": %s,\n' \
-    "$case_name" "$(date -u +%Y-%m-%dT%H:%M:%SZ)" "$(json_str "$revision")"
-  printf '  "machine": {"uname": %s, "nproc": %s, "cpu_model": %s},\n' \
-    "$(json_str "$(uname -a)")" "$(nproc)" "$(json_str "${cpu:-unknown}")"
-  printf '  "steps": %s,\n' "$steps"
-  printf '  "ratio_granseg_over_lammps": %s,\n' "$ratio"
-  printf '  "granseg": %s,\n' "$(cat "$gs_json")"
-  printf '  "lammps": %s\n}\n' "$(cat "$lmp_json")"
-} >"$out/$case_name.json"
-printf 'granseg %s, lammps %s particle-steps/s: ratio granseg/lammps = %s\n' "$gs_rate" "$lmp_rate" "$ratio"
+  printf '{\n  "date": "%s",\n  "git_revision": %s,\n  "machine": %s,\n' \
+    "$(date -u +%Y-%m-%dT%H:%M:%SZ)" "$(json_str "$revision")" "$machine"
+  printf '  "particle_steps_per_second": {'
+  sep=""
+  for c in $cases; do printf '%s"%s": %s' "$sep" "$c" "$(or_null "$c-granseg")"; sep=", "; done
+  printf '},\n'
+  printf '  "edmd_hs_collisions_per_second": %s,\n' "$(or_null edmd-hs-granseg collisions_per_second)"
+  printf '  "targets": {\n'
+  printf '    "thin_incline_granseg_over_lammps_one_core": %s,\n' "$(ratio "$thin" "$(rate incline3d-thin-lammps)")"
+  printf '    "scale_incline_granseg_over_lammps_one_core": %s,\n' "$(ratio "$scale" "$(rate incline3d-scale-lammps)")"
+  printf '    "two_threads_over_one": %s,\n' "$(ratio "$thin2" "$thin")"
+  printf '    "ratio20_3d_cost_per_particle_step_over_no_tracer": %s,\n' \
+    "$(ratio "$(rate incline3d-ratio20-none-granseg)" "$(rate incline3d-ratio20-granseg)")"
+  printf '    "ratio60_2d_cost_per_particle_step_over_no_tracer": %s,\n' \
+    "$(ratio "$(rate incline2d-ratio60-none-granseg)" "$(rate incline2d-ratio60-granseg)")"
+  printf '    "cost_per_particle_step_70k_over_8k": %s,\n' "$(ratio "$thin" "$scale")"
+  printf '    "memory_per_bead_kb": {"granseg": %s, "lammps": %s},\n' \
+    "$(per_bead_kb incline3d-thin-granseg incline3d-scale-granseg)" \
+    "$(per_bead_kb incline3d-thin-lammps incline3d-scale-lammps)"
+  printf '    "edmd_hs_over_smallenburg_1.1e6": %s\n  }\n}\n' "$(ratio "$(rate edmd-hs-granseg collisions_per_second)" 1.1e6)"
+} >"$out/summary.json"
+cat "$out/summary.json"

@@ -39,6 +39,10 @@ if [[ $nprocs -gt 1 ]]; then
   cmd=("${mpi[@]}" "${cmd[@]}" -var px "$nprocs" -var py 1 -var pz 1)
 fi
 
+# GNU time reports the peak resident memory of the largest process (KiB).
+rss_file=$(mktemp "${TMPDIR:-/tmp}/granseg-lammps-rss.XXXXXX")
+trap 'rm -f "$log" "$rss_file"' EXIT
+if [[ -x /usr/bin/time ]]; then cmd=(/usr/bin/time -f %M -o "$rss_file" "${cmd[@]}"); fi
 if ! "${cmd[@]}" </dev/null >/dev/null 2>&1; then
   echo "run_lammps.sh: LAMMPS failed: ${cmd[*]}" >&2
   tail -n 20 "$log" >&2
@@ -51,11 +55,13 @@ read -r loop procs nsteps atoms < <(awk '/^Loop time of/ {t=$4; p=$6; n=$9; m=$1
 [[ -n "${atoms:-}" && "$nsteps" == "$steps" ]] || {
   tail -n 20 "$log" >&2; die "no 'Loop time' line for the $steps-step run in the LAMMPS log"; }
 version=$(sed -n '1s/^LAMMPS (\(.*\)).*/\1/p' "$log")
+rss=$(tail -n 1 "$rss_file" 2>/dev/null | tr -dc 0-9)
 
-awk -v m="$atoms" -v n="$nsteps" -v t="$loop" -v p="$procs" -v v="$version" -v d="$data" '
+awk -v m="$atoms" -v n="$nsteps" -v t="$loop" -v p="$procs" -v v="$version" -v d="$data" -v rss="${rss:-0}" '
   function js(s) { gsub(/\\/, "\\\\", s); gsub(/"/, "\\\"", s); return "\"" s "\"" }
   BEGIN {
     printf "{\"code\":\"lammps\",\"atoms\":%d,\"steps\":%d,\"loop_seconds\":%s,", m, n, t
     printf "\"particle_steps_per_second\":%.6g,\"procs\":%d,", m * n / t, p
+    if (rss > 0) printf "\"peak_rss_kb\":%d,", rss
     printf "\"lammps_version\":%s,\"pair_style\":\"gran/hooke/history\",\"data_file\":%s}\n", js(v), js(d)
   }'

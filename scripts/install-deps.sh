@@ -11,7 +11,7 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config git libeigen3-dev libboost-test-dev
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev libgsl-dev
           libcgal-dev gnuplot-nox voro++)  # voro++: the compacity cross-check
-peer_packages=(lammps)   # brings mpirun through mpi-default-bin
+peer_packages=(lammps time)   # lammps brings mpirun through mpi-default-bin; GNU time measures peak memory
 
 check_only=0
 for arg in "$@"; do
