@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -21,7 +22,14 @@ struct Result {
   std::string output;
 };
 
-const fs::path work = fs::temp_directory_path() / "granseg_test_cli";
+// One folder per test process, emptied first and removed at the end: two
+// checkouts testing at once, or a run killed half-way, leave nothing that the
+// next run would find (an interrupted DIR.partial is refused without --resume).
+const fs::path work = fs::temp_directory_path() / ("granseg_test_cli_" + std::to_string(::getpid()));
+struct WorkFolder {
+  WorkFolder() { fs::remove_all(work); }
+  ~WorkFolder() { fs::remove_all(work); }
+};
 
 Result granseg(const std::string& args) {
   fs::create_directories(work);
@@ -66,6 +74,8 @@ void check_refused(const Result& r, const std::vector<std::string>& must_mention
   BOOST_TEST(!fs::exists(out.string() + ".partial"));
 }
 }  // namespace
+
+BOOST_TEST_GLOBAL_FIXTURE(WorkFolder);
 
 BOOST_AUTO_TEST_CASE(binary_collision_writes_summary) {
   const fs::path out = work / "collision";
