@@ -6,7 +6,8 @@
 # (a) granseg bench CASE for each DEM case of experiments/bench/ and edmd-hs:
 #     results/bench/CASE-granseg.json (the incline cases also keep their
 #     settled bed as results/bench/CASE.data, prepared once; incline3d-scale's
-#     is incline3d-thin's repeated 3 x 3 by `granseg tile`);
+#     is incline3d-thin's repeated 3 x 3 by `granseg tile`, and a CASE-none's
+#     is CASE's without its tracer);
 # (b) the thin incline with 2 threads: CASE-granseg-2threads.json;
 # (c) LAMMPS gran/hooke/history on the same data files for the two
 #     constant-stiffness inclines (thin, ~7,800 beads; scale, ~70,000):
@@ -28,8 +29,9 @@ build=${BUILD_DIR:-build}
 out=${BENCH_OUT:-results/bench}
 steps=${BENCH_STEPS:-5000}
 nprocs=${LAMMPS_NPROCS:-1}
-# incline3d-thin first: incline3d-scale is its bed repeated 3 x 3.
-cases=${BENCH_CASES:-incline3d-thin $(cd experiments/bench && ls *.toml | sed 's/\.toml$//' | grep -vx incline3d-thin | tr '\n' ' ')}
+# incline3d-thin first: incline3d-scale is its bed repeated 3 x 3; a tracer
+# case before its -none twin, which is its bed without the tracer (C-locale order).
+cases=${BENCH_CASES:-incline3d-thin $(cd experiments/bench && ls *.toml | sed 's/\.toml$//' | grep -vx incline3d-thin | LC_ALL=C sort | tr '\n' ' ')}
 lammps_cases="incline3d-thin incline3d-scale"
 mkdir -p "$out"
 
@@ -40,12 +42,27 @@ json_num() {
 json_str() { printf '"%s"' "$(printf '%s' "$1" | sed 's/\\/\\\\/g; s/"/\\"/g' | tr -d '\n\r\t')"; }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (a == "" || b == "" || b == 0) print "null"; else printf "%.4g", a / b }'; }
 granseg() { "$build/app/granseg" "$@"; }
+# A LAMMPS data file without its tracers (atom type 3), the atom count fixed:
+# the "-none" twin of a tracer benchmark is the very same bed with the tracer
+# taken out, so the two differ only by the large bead.
+drop_tracers() {
+  awk 'FNR == NR { if ($1 == "Atoms" || $1 == "Velocities") sec = $1
+                   else if (sec == "Atoms" && NF >= 7 && $2 == 3) { drop[$1] = 1; n++ }
+                   next }
+       $2 == "atoms" && NF == 2 { print $1 - n, "atoms"; next }
+       $1 == "Atoms" || $1 == "Velocities" || $1 == "Masses" { sec = $1 }
+       (sec == "Atoms" || sec == "Velocities") && ($1 in drop) { next }
+       { print }' "$1" "$1" >"$2.tmp" && mv "$2.tmp" "$2"
+}
 
 echo "== (a) granseg, one thread, $steps steps per DEM case"
 for c in $cases; do
   echo "-- $c"
   if [[ $c == incline3d-scale && ! -e "$out/$c.data" && -e "$out/incline3d-thin.data" ]]; then
     granseg tile "$out/incline3d-thin.data" --times 3 3 --out "$out/$c.data"
+  fi
+  if [[ $c == *-none && -e "$out/${c%-none}.data" ]]; then
+    drop_tracers "$out/${c%-none}.data" "$out/$c.data"
   fi
   granseg bench "$c" --out "$out" --steps "$steps"
   # A bed prepared in this run counts its preparation in the peak memory: time it again.
