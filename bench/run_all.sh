@@ -13,7 +13,8 @@
 #     constant-stiffness inclines (thin, ~7,800 beads; scale, ~70,000):
 #     CASE-lammps.json, and CASE.json with both and their ratio;
 # (d) results/bench/summary.json: the ratios the performance targets are
-#     stated in (README "Performance"), with the machine and the revision.
+#     stated in, with the machine and the revision, and the projected wall
+#     time of the paper's thin 3D incline curve (nath3d) on this machine.
 # Peak memory: granseg reports its own (getrusage); LAMMPS's is read with GNU
 # time. Memory is compared per bead as the slope between the two incline
 # sizes, so that fixed costs (libraries, MPI) cancel; the granseg figures are
@@ -132,6 +133,20 @@ scale=$(rate incline3d-scale-granseg)
   printf '    "memory_per_bead_kb": {"granseg": %s, "lammps": %s},\n' \
     "$(per_bead_kb incline3d-thin-granseg incline3d-scale-granseg)" \
     "$(per_bead_kb incline3d-thin-lammps incline3d-scale-lammps)"
-  printf '    "edmd_hs_over_smallenburg_1.1e6": %s\n  }\n}\n' "$(ratio "$(rate edmd-hs-granseg collisions_per_second)" 1.1e6)"
+  printf '    "edmd_hs_over_smallenburg_1.1e6": %s\n  },\n' "$(ratio "$(rate edmd-hs-granseg collisions_per_second)" 1.1e6)"
+  # Projection: the paper's thin 3D incline curve (experiments/sweeps/nath3d.toml,
+  # one case per size ratio, each as long as experiments/incline3d/thin.toml),
+  # at the measured one-thread speed of incline3d-thin, two cases at a time,
+  # time step 2e-6 s (the default t_c = 1e-4 s over 50 steps per collision).
+  n_cases=$(awk -F'[][]' '/^"scene.size_ratio"/ { print split($2, a, ",") }' experiments/sweeps/nath3d.toml)
+  duration=$(awk -F'= *' '/^duration/ { print $2 + 0; exit }' experiments/incline3d/thin.toml)
+  awk -v n="$n_cases" -v t="$duration" -v beads="$(rate incline3d-thin-granseg atoms)" -v r="$thin" -v c="$(nproc)" '
+    BEGIN {
+      if (n == "" || t == "" || beads == "" || r == "") { print "  \"projection\": null"; exit }
+      steps = t / 2e-6; hours = n * beads * steps / r / 3600 / (c < n ? c : n)
+      printf "  \"projection\": {\"nath3d_cases\": %d, \"simulated_seconds_each\": %g, \"time_step\": 2e-6, ", n, t
+      printf "\"beads_each\": %d, \"wall_hours_on_this_machine\": %.3g, \"cases_at_a_time\": %d}\n", beads, hours, (c < n ? c : n)
+    }'
+  printf '}\n'
 } >"$out/summary.json"
 cat "$out/summary.json"
