@@ -451,6 +451,13 @@ std::string released_at_surface(const Candidate& c) {
   return release == "surface" ? "" : "released at " + release.dump() + ": the paper's sinking tracer starts at the surface";
 }
 
+// The thin-incline runs of record at one size ratio with the tracer released
+// at the surface: the sinking-velocity and settling-distance claims.
+Selection surface_release_runs(int ratio) {
+  return select_runs({Kind::nath3d, double(ratio), double(ratio),
+                      fmt::format("d_t/d = {}, released at the surface", ratio), kMaxTracer, released_at_surface});
+}
+
 void add_nath3d(std::vector<Claim>& out) {
   out.push_back({"nath3d-max-ratio", "thin 3D incline of record (nath3d): h is largest at d_t/d between 1.5 and 1.8",
                  "incline3d_max_ratio", "nath3d", [](const Reference& ref) {
@@ -485,9 +492,7 @@ void add_nath3d(std::vector<Claim>& out) {
                    fmt::format("thin 3D incline of record, d_t/d = {}, released at the surface: constant sinking "
                                "velocity (slope of z(t) between the 10 % and 90 % passages)", ratio),
                    fmt::format("incline3d_vsink_dt{}", ratio), "", [ratio](const Reference& ref) {
-                     const Selection s = select_runs({Kind::nath3d, double(ratio), double(ratio),
-                                                                fmt::format("d_t/d = {}, released at the surface", ratio),
-                                                                kMaxTracer, released_at_surface});
+                     const Selection s = surface_release_runs(ratio);
                      return compare_each(ref, s, [](const Candidate& c) {
                        Point p;
                        p.value = num(c.tracer.value("v_sink", nlohmann::json()));
@@ -502,9 +507,7 @@ void add_nath3d(std::vector<Claim>& out) {
                    fmt::format("thin 3D incline of record, d_t/d = {}, released at the surface: horizontal distance "
                                "travelled until the 90 % passage to h, in d", ratio),
                    fmt::format("incline3d_settle_dist_dt{}_thin", ratio), "", [ratio](const Reference& ref) {
-                     const Selection s = select_runs({Kind::nath3d, double(ratio), double(ratio),
-                                                                fmt::format("d_t/d = {}, released at the surface", ratio),
-                                                                kMaxTracer, released_at_surface});
+                     const Selection s = surface_release_runs(ratio);
                      return compare_each(ref, s, [](const Candidate& c) {
                        Point p;
                        p.value = num(c.tracer.value("settling_distance_d", nlohmann::json()));
