@@ -20,6 +20,9 @@ add_dependencies(test_cli granseg)
 target_compile_definitions(test_cli PRIVATE GRANSEG_BINARY="$<TARGET_FILE:granseg>"
                                             GRANSEG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# Every shipped scene and sweep case must parse.
+target_compile_definitions(test_scene_file PRIVATE GRANSEG_EXPERIMENTS_DIR="${CMAKE_SOURCE_DIR}/experiments")
+
 # The validation harness tests link the harness library and read the shipped references.
 target_link_libraries(test_validation_harness PRIVATE granseg_validation)
 target_compile_definitions(test_validation_harness PRIVATE GRANSEG_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/reference_data")

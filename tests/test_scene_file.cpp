@@ -11,6 +11,7 @@
 #include "io/input_error.hpp"
 #include "io/scene_file.hpp"
 #include "io/scene_schema.hpp"
+#include "io/sweep_file.hpp"
 
 using namespace granseg;
 namespace fs = std::filesystem;
@@ -108,7 +109,8 @@ BOOST_AUTO_TEST_CASE(resolved_json_has_every_key_and_resolves_the_stiffness_rati
 
 BOOST_AUTO_TEST_CASE(resolved_json_read_back_as_toml_gives_the_same_scene) {
   auto original = roomy;
-  for (const auto& key : scene_schema()) original.push_back(std::string(key.key) + "=" + override_text(other_value(key)));
+  for (const auto& key : scene_schema())  // beads.diameter follows from tracers.diameter, set here
+    if (key.key != "beads.diameter") original.push_back(std::string(key.key) + "=" + override_text(other_value(key)));
   const auto json = resolved_scene_json(parse("", original));
   std::string toml;
   for (const auto& [table, entries] : json.items()) {
@@ -295,6 +297,26 @@ BOOST_AUTO_TEST_CASE(tracer_must_fit_the_periodic_extents) {
   BOOST_TEST(parse("[scene]\nsize_ratio = 50\n[tracers]\ncount = 0\n").tracers.count == 0);  // no tracer, no rule
 }
 
+BOOST_AUTO_TEST_CASE(tracer_diameter_sets_the_bead_diameter_through_the_size_ratio) {
+  const std::string tumbler = "[scene]\ntype = \"tumbler\"\ndimension = 2\nsize_ratio = 4\n[tracers]\ndiameter = 0.003\n";
+  BOOST_TEST(parse(tumbler).beads.diameter == 0.00075);
+  BOOST_TEST(parse(tumbler, {"scene.size_ratio=16"}).beads.diameter == 0.0001875);
+  BOOST_TEST(parse(tumbler, {"beads.diameter=0.00075"}).beads.diameter == 0.00075);  // agrees: accepted
+  auto e = expect_input_error([&] { parse(tumbler, {"beads.diameter=0.001"}); });
+  BOOST_TEST(e.key == "beads.diameter");
+  BOOST_TEST(e.file == "--set");
+  BOOST_TEST(has(e, "disagrees with tracers.diameter / scene.size_ratio = 0.003 / 4 = 0.00075 m"));
+  e = expect_input_error([&] { parse("[tracers]\ndiameter = 0.9\n", {"scene.size_ratio=0.5"}); });
+  BOOST_TEST(e.key == "tracers.diameter");
+  BOOST_TEST(has(e, "beads.diameter allowed (0, 1] m"));
+  SceneDescription built = parse(tumbler);  // in code, beads.diameter must already agree
+  built.source = "built-in";
+  check_scene(built);
+  built.tracers.size_ratio = 8;
+  e = expect_input_error([&] { check_scene(built); });
+  BOOST_TEST(e.key == "beads.diameter");
+}
+
 BOOST_AUTO_TEST_CASE(sample_interval_must_cover_a_time_step) {
   const auto e = expect_input_error([] { parse("[run]\nsample_interval = 1e-7\n"); });
   BOOST_TEST(e.key == "run.sample_interval");
@@ -347,6 +369,26 @@ BOOST_AUTO_TEST_CASE(check_scene_applies_the_same_rules_to_a_scene_built_in_code
   scene.incline.length = 9;
   e = expect_input_error([&] { check_scene(scene); });
   BOOST_TEST(e.key == "scene.size_ratio");
+}
+
+BOOST_AUTO_TEST_CASE(every_shipped_scene_and_sweep_case_parses) {
+  std::size_t scenes = 0, cases = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(GRANSEG_EXPERIMENTS_DIR)) {
+    if (entry.path().extension() != ".toml") continue;
+    const std::string path = entry.path().string();
+    if (entry.path().parent_path().filename() == "sweeps") {
+      const Sweep sweep = load_sweep(path);
+      for (const auto& c : sweep.cases) {
+        BOOST_CHECK_NO_THROW(load_scene(sweep.scene, c.sets));
+        ++cases;
+      }
+    } else {
+      BOOST_CHECK_NO_THROW(load_scene(path));
+      ++scenes;
+    }
+  }
+  BOOST_TEST(scenes >= 20);
+  BOOST_TEST(cases >= 20);
 }
 
 BOOST_AUTO_TEST_CASE(markdown_lists_every_key) {

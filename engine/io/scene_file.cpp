@@ -162,6 +162,7 @@ class Origins {
  public:
   explicit Origins(std::string fallback) : fallback_(std::move(fallback)) {}
   void set(std::string_view key, std::string source) { sources_[std::string(key)] = std::move(source); }
+  bool has(std::string_view key) const { return sources_.count(std::string(key)) != 0; }
   const std::string& of(std::string_view key) const {
     const auto it = sources_.find(std::string(key));
     return it == sources_.end() ? fallback_ : it->second;
@@ -292,6 +293,25 @@ void check_tumbler(const SceneDescription& s, const Origins& origins) {
   }
 }
 
+// tracers.diameter fixes the tracer and makes the small beads follow from
+// the size ratio. A beads.diameter given as well must agree with it (a
+// resolved scene, as a run writes it, holds both).
+void derive_bead_diameter(SceneDescription& s, const Origins& origins, bool beads_given) {
+  if (s.tracers.diameter <= 0) return;
+  const double d = s.tracers.diameter / s.tracers.size_ratio;
+  if (beads_given && std::abs(s.beads.diameter - d) > 1e-9 * d)
+    throw InputError(origins.of("beads.diameter"), "beads.diameter",
+                     fmt::format("{} m disagrees with tracers.diameter / scene.size_ratio = {} / {} = {:.6g} m; "
+                                 "set one of beads.diameter and tracers.diameter, not both",
+                                 s.beads.diameter, s.tracers.diameter, s.tracers.size_ratio, d));
+  if (d > 1.0)
+    throw InputError(origins.of("tracers.diameter"), "tracers.diameter",
+                     fmt::format("{} m over scene.size_ratio = {} gives beads of {:.6g} m; beads.diameter allowed "
+                                 "(0, 1] m",
+                                 s.tracers.diameter, s.tracers.size_ratio, d));
+  s.beads.diameter = d;
+}
+
 void check_across_keys(const SceneDescription& s, const Origins& origins) {
   const bool has_tracers = s.tracers.count > 0 || s.tracers.volume_fraction > 0;
   if (s.type == SceneType::incline && has_tracers) {
@@ -356,6 +376,7 @@ SceneDescription parse_scene(std::string_view toml_text, const std::string& sour
   Origins origins(source_name);
   apply_toml(scene, root, source_name, origins);
   for (const auto& assignment : overrides) apply_override(scene, assignment, origins);
+  derive_bead_diameter(scene, origins, origins.has("beads.diameter"));
   check_across_keys(scene, origins);
   return scene;
 }
@@ -363,6 +384,8 @@ SceneDescription parse_scene(std::string_view toml_text, const std::string& sour
 void check_scene(const SceneDescription& scene) {
   for (const auto& key : scene_schema())
     if (auto problem = schema_violation(key, key.get(scene))) throw InputError(scene.source, std::string(key.key), *problem);
+  SceneDescription derived = scene;  // built in code: beads.diameter must already agree
+  derive_bead_diameter(derived, Origins(scene.source), true);
   check_across_keys(scene, Origins(scene.source));
 }
 

@@ -197,6 +197,10 @@ std::vector<SchemaKey> make_schema() {
               "number of tracers, used when tracers.volume_fraction = 0"),
       real("tracers.volume_fraction", [](auto& s) -> auto& { return s.tracers.volume_fraction; }, closed(0, 0.5),
            "tracer volume fraction of the flowing volume; > 0 overrides tracers.count"),
+      real("tracers.diameter", [](auto& s) -> auto& { return s.tracers.diameter; },
+           or_sentinel(left_open(0, 1), -1, "scene.size_ratio * beads.diameter"),
+           "tracer diameter d_t [m]; when set, beads.diameter follows as d_t / scene.size_ratio (a series at "
+           "one tracer size, as the paper's tumblers with 3 mm and 4.85 mm tracers)"),
       enumeration("tracers.release", [](auto& s) -> auto& { return s.tracers.release; },
                   {"surface", "bottom", "random"}, "where the tracers start: at the surface, on the bottom, "
                                                    "or at random depths"),

@@ -89,6 +89,7 @@ struct TumblerParams {
 
 struct TracerParams {
   double size_ratio = 8.0;        // d_t / d
+  double diameter = -1.0;         // d_t [m] when > 0: beads.diameter follows as d_t / size_ratio
   int count = 1;                  // number of tracers (used when volume_fraction == 0)
   double volume_fraction = 0.0;   // of the flowing volume; > 0 overrides count
   TracerRelease release = TracerRelease::surface;
