@@ -25,17 +25,16 @@ option(BUILD_TESTING "Build the tests" ON)
 # Radical Voronoi tessellation (engine/analysis/compacity.cpp); Debian libcgal-dev.
 find_package(CGAL REQUIRED)
 
-# Revision and compiler recorded in every summary.json.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE GRANSEG_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE GRANSEG_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GRANSEG_GIT_REVISION)
-  set(GRANSEG_GIT_REVISION "unknown")
-elseif(GRANSEG_GIT_DIRTY)
-  set(GRANSEG_GIT_REVISION "${GRANSEG_GIT_REVISION}-dirty")
-endif()
-configure_file(engine/core/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/granseg/build_info.hpp @ONLY)
+# Revision and compiler recorded in every summary.json: regenerated at every
+# build, not only at configure time, so that a commit is stamped correctly.
+set(GRANSEG_BUILD_INFO_SOURCE ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
+set(GRANSEG_BUILD_INFO_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${GRANSEG_BUILD_INFO_SOURCE}
+    "-DGRANSEG_COMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+    "-DGRANSEG_FLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}" -DGRANSEG_BUILD_TYPE=${CMAKE_BUILD_TYPE})
+execute_process(COMMAND ${CMAKE_COMMAND} ${GRANSEG_BUILD_INFO_ARGS} -P ${CMAKE_SOURCE_DIR}/scripts/build_info.cmake)
+add_custom_target(granseg_revision
+                  COMMAND ${CMAKE_COMMAND} ${GRANSEG_BUILD_INFO_ARGS} -P ${CMAKE_SOURCE_DIR}/scripts/build_info.cmake
+                  BYPRODUCTS ${GRANSEG_BUILD_INFO_SOURCE} COMMENT "Stamping the git revision")
 
 add_subdirectory(engine)
 add_subdirectory(app)

@@ -30,7 +30,7 @@
 #include "event/edmd_bench.hpp"
 #include "pack_command.hpp"
 #include "sweep_command.hpp"
-#include "granseg/build_info.hpp"
+#include "core/build_info.hpp"
 #include "io/checkpoint.hpp"
 #include "io/input_error.hpp"
 #include "io/lammps_data.hpp"

@@ -16,7 +16,7 @@
 #include "analysis/compacity.hpp"
 #include "core/particles.hpp"
 #include "event/packing.hpp"
-#include "granseg/build_info.hpp"
+#include "core/build_info.hpp"
 #include "io/input_error.hpp"
 #include "io/lammps_data.hpp"
 #include "io/vtp_writer.hpp"

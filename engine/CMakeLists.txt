@@ -10,6 +10,12 @@ target_link_libraries(granseg_compacity PRIVATE CGAL::CGAL)
 file(GLOB_RECURSE GRANSEG_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM GRANSEG_ENGINE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/analysis/compacity.cpp)
 add_library(granseg_engine STATIC ${GRANSEG_ENGINE_SOURCES})
-target_include_directories(granseg_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(granseg_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The build information (core/build_info.hpp), a library of its own so that a
+# new revision recompiles one file.
+add_library(granseg_build_info STATIC ${GRANSEG_BUILD_INFO_SOURCE})
+target_include_directories(granseg_build_info PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(granseg_build_info granseg_revision)
 target_link_libraries(granseg_engine PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json PkgConfig::TOMLPP OpenMP::OpenMP_CXX
-                      granseg_compacity)
+                      granseg_compacity granseg_build_info)

@@ -18,7 +18,7 @@
 
 #include <fmt/format.h>
 
-#include "granseg/build_info.hpp"
+#include "core/build_info.hpp"
 #include "io/results_files.hpp"
 #include "io/markup.hpp"
 #include "figures.hpp"

@@ -12,7 +12,7 @@
 
 #include <fmt/format.h>
 
-#include "granseg/build_info.hpp"
+#include "core/build_info.hpp"
 #include "io/atomic_file.hpp"
 #include "io/input_error.hpp"
 #include "io/results_files.hpp"
