@@ -43,21 +43,27 @@ std::vector<std::string_view> split(std::string_view s) {
   }
 }
 
-// The file's lines with a cursor; errors name the current line.
+// The file's lines, read as they are taken with one line of look-ahead (a
+// 70,000-bead file held whole would cost more memory than the DEM state);
+// errors name the current line. A taken line stays valid until the next take().
 class DataLines {
  public:
-  explicit DataLines(const std::string& path) : path_(path) {
-    std::ifstream in(path);
-    if (!in) throw InputError(path, "", fmt::format("cannot open the LAMMPS data file: {}", std::strerror(errno)));
-    for (std::string line; std::getline(in, line);) lines_.push_back(std::move(line));
+  explicit DataLines(const std::string& path) : path_(path), in_(path) {
+    if (!in_) throw InputError(path, "", fmt::format("cannot open the LAMMPS data file: {}", std::strerror(errno)));
+    read_ahead();
   }
 
-  bool done() const { return next_ >= lines_.size(); }
-  std::size_t line_number() const { return next_; }  // of the line last taken, 1-based
-  const std::string& take() { return lines_[next_++]; }
+  bool done() const { return !has_next_; }
+  std::size_t line_number() const { return taken_; }  // of the line last taken, 1-based
+  const std::string& take() {
+    current_.swap(next_);
+    ++taken_;
+    read_ahead();
+    return current_;
+  }
 
   // Text before any '#' comment; a line that starts a section begins with a letter.
-  std::string_view peek_content() const { return content(lines_[next_]); }
+  std::string_view peek_content() const { return content(next_); }
   static std::string_view content(std::string_view line) { return trim(line.substr(0, line.find('#'))); }
   static bool is_section_header(std::string_view content) {
     return !content.empty() && std::isalpha(static_cast<unsigned char>(content.front()));
@@ -79,8 +85,16 @@ class DataLines {
 
  private:
   std::string path_;
-  std::vector<std::string> lines_;
-  std::size_t next_ = 0;
+  std::ifstream in_;
+  std::string current_, next_;
+  bool has_next_ = false;
+  std::size_t taken_ = 0;
+
+  void read_ahead() {
+    has_next_ = static_cast<bool>(std::getline(in_, next_));
+    if (!has_next_ && in_.bad())
+      throw InputError(path_, "", fmt::format("read error after line {}: {}", taken_, std::strerror(errno)));
+  }
 };
 
 bool ends_with_words(const std::vector<std::string_view>& tokens, std::size_t values, std::string_view a,
@@ -160,6 +174,7 @@ LammpsData read_lammps_data(const std::string& path) {
       if (!style.empty() && style != "sphere")
         lines.fail(fmt::format("atom style '{}' is not supported; granseg reads atom_style sphere", style));
       has_atoms = true;
+      data.atoms.reserve(static_cast<std::size_t>(std::min<std::int64_t>(atom_count, 1 << 24)));
       for_each_data_line(lines, [&](const std::vector<std::string_view>& t) {
         if (t.size() != 7 && t.size() != 10)
           lines.fail(fmt::format("an Atoms line has 7 or 10 values (id type diameter density x y z [ix iy iz]), "

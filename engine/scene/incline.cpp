@@ -84,11 +84,13 @@ class Incline {
 
   void prepare() {
     if (!s_.initial.lammps_data.empty()) {
-      const auto data = read_lammps_data(s_.initial.lammps_data);
-      from_lammps_data<D>(data, s_, s_.initial.lammps_data, sys_.p, sys_.box);
-      check_initial_overlaps();
+      {  // the file's records are freed before the pair list is built: they would set the peak memory
+        const auto data = read_lammps_data(s_.initial.lammps_data);
+        from_lammps_data<D>(data, s_, s_.initial.lammps_data, sys_.p, sys_.box);
+      }
       sys_.sticky_plane = true;
       sys_.reset();
+      check_initial_overlaps();
     } else {
       make_box();
       place_beads_at_random();
@@ -198,21 +200,18 @@ class Incline {
     }
   }
 
-  void check_initial_overlaps() {
-    // Overlaps larger than 1% of the smaller diameter mean a broken state.
-    Sys probe;
-    probe.p = sys_.p;
-    probe.box = sys_.box;
-    probe.set_skin(0.0);
-    probe.reset();
-    for (const auto* block : {&probe.pairs.small, &probe.pairs.large})
+  // After sys_.reset(): every overlapping pair is in the pair list. Overlaps
+  // larger than 1% of the smaller diameter mean a broken state.
+  void check_initial_overlaps() const {
+    const auto& p = sys_.p;
+    for (const auto* block : {&sys_.pairs.small, &sys_.pairs.large})
       for (const auto& pr : block->pairs) {
-        const Vec dx = probe.p.x[pr.i] - (probe.p.x[pr.j] + probe.pairs.images.shift[pr.image]);
-        const double overlap = probe.p.radius[pr.i] + probe.p.radius[pr.j] - dx.norm();
-        const double allowed = 0.02 * std::min(probe.p.radius[pr.i], probe.p.radius[pr.j]);
+        const Vec dx = p.x[pr.i] - (p.x[pr.j] + sys_.pairs.images.shift[pr.image]);
+        const double overlap = p.radius[pr.i] + p.radius[pr.j] - dx.norm();
+        const double allowed = 0.02 * std::min(p.radius[pr.i], p.radius[pr.j]);
         if (overlap > allowed)
           throw InputError(s_.initial.lammps_data, "initial.lammps_data",
-                           "atoms " + std::to_string(probe.p.id[pr.i]) + " and " + std::to_string(probe.p.id[pr.j]) +
+                           "atoms " + std::to_string(p.id[pr.i]) + " and " + std::to_string(p.id[pr.j]) +
                                " overlap by " + std::to_string(overlap) + " m; allowed at most 1% of the smaller diameter");
       }
   }
