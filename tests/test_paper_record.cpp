@@ -191,6 +191,36 @@ BOOST_AUTO_TEST_CASE(a_recorded_tumbler_passes_or_fails_against_the_paper) {
   BOOST_TEST(csv.find("\n1,16,0.557") != std::string::npos, csv);  // the point drawn, series 1 (2D, 3 mm)
 }
 
+BOOST_AUTO_TEST_CASE(the_axial_length_claims_pair_runs_that_differ_only_in_the_axial_length) {
+  // tumbler3d_axial_length_rt: |difference| within 0.02 plus twice the combined standard error
+  // (0.002 / sqrt 4 for each run: 2 hypot(0.001, 0.001) = 0.00283).
+  auto drum = [](double length, double rt_over_r, double layer_d, double ratio = 4) {
+    nlohmann::json s = tumbler(3, ratio, 0.0097, rt_over_r, 0.002, 4);
+    s["scene"]["tumbler"]["axial_length"] = length;
+    s["scene"]["run"] = {{"duration", length}};  // the run's own settings may differ
+    s["flowing_layer_thickness_d"] = layer_d;
+    return s;
+  };
+  const fs::path rec = fresh_record("axial");
+  file_case(rec, "t3d-L10", drum(10, 0.803, 3.3));
+  BOOST_TEST((run_claim(rec, "tumbler3d-axial-length-rt").status == Status::not_run));  // one length only
+  file_case(rec, "t3d-L20", drum(20, 0.815, 3.9));
+  file_case(rec, "t3d-L20-other-ratio", drum(20, 0.5, 9.0, 8));  // another scene: never paired
+  const ClaimResult rt = run_claim(rec, "tumbler3d-axial-length-rt");
+  BOOST_TEST((rt.status == Status::pass), rt.note);
+  BOOST_TEST(rt.measured == 0.012, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(rt.added_tolerance == 2 * std::hypot(0.001, 0.001), boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(rt.details.at("pairs").size() == 1u);
+  const ClaimResult flow = run_claim(rec, "tumbler3d-axial-length-flow");
+  BOOST_TEST((flow.status == Status::pass), flow.note);
+  BOOST_TEST(flow.measured == 0.6, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(flow.added_tolerance == 0.0);
+
+  file_case(rec, "t3d-L20", drum(20, 0.85, 5.0));
+  BOOST_TEST((run_claim(rec, "tumbler3d-axial-length-rt").status == Status::fail));
+  BOOST_TEST((run_claim(rec, "tumbler3d-axial-length-flow").status == Status::fail));
+}
+
 BOOST_AUTO_TEST_CASE(the_periphery_gap_of_a_recorded_2d_tumbler_is_finite_and_in_small_disks) {
   // Shaped as results/record/tumbler2d-dt3mm-ratio2 (a 3 mm tracer among 1.5 mm disks, 10 kept passages), with
   // the first tracer's results repeated at the top level and the unused tables of the resolved scene, as the

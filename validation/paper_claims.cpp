@@ -418,6 +418,105 @@ void add_tumbler3d(std::vector<Claim>& out) {
                  }});
 }
 
+// ---- axial-length independence of the 3D drum (issue 3) ----------------------
+
+// The scene keys two runs share, apart from the axial length and the run's
+// own settings (duration, threads, sampling); "" when they agree, else the
+// first key that differs. A key only one of them has postdates the other's
+// granseg (it had the default): not compared.
+std::string differs_beyond_axial_length(const RecordedRun& a, const RecordedRun& b) {
+  const nlohmann::json &sa = a.summary["scene"], &sb = b.summary["scene"];
+  for (const auto& [table, entries] : sa.items()) {
+    if (table == "run" || !entries.is_object() || !sb.contains(table)) continue;
+    for (const auto& [key, value] : entries.items()) {
+      if (table == "tumbler" && key == "axial_length") continue;
+      if (!sb[table].contains(key)) continue;
+      const nlohmann::json& other = sb[table][key];
+      const bool equal = value.is_number() && other.is_number() ? same(num(value), num(other), 1e-9) : value == other;
+      if (!equal) return fmt::format("{}.{}: {} against {}", table, key, value.dump(), other.dump());
+    }
+  }
+  return "";
+}
+
+// Pairs of converged 3D tumbler runs of record that differ only in
+// tumbler.axial_length; the measured value is the largest |difference| of
+// `quantity` over the pairs, with twice the combined standard error added
+// where `se` gives one.
+Measurement axial_length_pairs(const Reference& ref, const std::string& what,
+                               const std::function<double(const RecordedRun&)>& quantity,
+                               const std::function<double(const RecordedRun&)>& se) {
+  const auto rec = record();
+  std::vector<const RecordedRun*> runs;
+  nlohmann::json left_out = nlohmann::json::array(), of_record = nlohmann::json::array();
+  for (const RecordedRun& r : rec) {
+    if (!is_kind(r, Kind::tumbler3d)) continue;
+    const nlohmann::json t = r.tracer();
+    if (!t.is_object() || !t.value("converged", false)) {
+      left_out.push_back({{"name", r.name}, {"reason", "no converged tracer"}});
+      continue;
+    }
+    runs.push_back(&r);
+  }
+  Measurement m;
+  m.expected = *ref.value;
+  m.measured = NAN;
+  nlohmann::json pairs = nlohmann::json::array();
+  double worst = -INFINITY;
+  bool added_any = false;
+  for (std::size_t a = 0; a < runs.size(); ++a)
+    for (std::size_t b = a + 1; b < runs.size(); ++b) {
+      const double la = num(runs[a]->scene("tumbler", "axial_length")), lb = num(runs[b]->scene("tumbler", "axial_length"));
+      if (same(la, lb) || !differs_beyond_axial_length(*runs[a], *runs[b]).empty()) continue;
+      const double qa = quantity(*runs[a]), qb = quantity(*runs[b]);
+      const double ea = se(*runs[a]), eb = se(*runs[b]);
+      const double added = std::isfinite(ea) && std::isfinite(eb) ? 2 * std::hypot(ea, eb) : 0.0;
+      added_any |= added > 0;
+      const double v = std::abs(qa - qb);
+      pairs.push_back({{"runs", {runs[a]->name, runs[b]->name}}, {"axial_length_d", {la, lb}}, {what, {qa, qb}},
+                       {"difference", v}, {"added_tolerance", added}});
+      of_record.push_back(runs[a]->origin());
+      of_record.push_back(runs[b]->origin());
+      const double excess = v - ref.allowed_deviation(m.expected) - added;
+      if (excess > worst) worst = excess, m.measured = v, m.added_tolerance = added;
+    }
+  const nlohmann::json details = {{"record", record_dir()}, {"of_record", of_record}, {"left_out", left_out},
+                                  {"pairs", pairs}};
+  if (pairs.empty())
+    throw NotRun(fmt::format("the record ({}) holds no two converged 3D tumbler runs that differ only in "
+                             "tumbler.axial_length (file one run at two lengths with granseg record)",
+                             record_dir()),
+                 details);
+  m.details = details;
+  m.details["added_tolerance"] = added_any ? "twice the combined standard error of the two runs"
+                                          : "none (no standard error for this quantity)";
+  return m;
+}
+
+void add_tumbler3d_axial(std::vector<Claim>& out) {
+  out.push_back({"tumbler3d-axial-length-rt",
+                 "3D tumbler of record, the same drum at two periodic axial lengths: R_t/R does not depend on it",
+                 "tumbler3d_axial_length_rt", "", [](const Reference& ref) {
+                   return axial_length_pairs(
+                       ref, "R_t_over_R",
+                       [](const RecordedRun& r) { return num(r.tracer().value("R_t", nlohmann::json())) / num(r.summary.value("R", nlohmann::json())); },
+                       [](const RecordedRun& r) {
+                         const nlohmann::json t = r.tracer();
+                         const double n = t.value("kept_passages", 0);
+                         return num(t.value("R_t_std", nlohmann::json())) / std::sqrt(n) / num(r.summary.value("R", nlohmann::json()));
+                       });
+                 }});
+  out.push_back({"tumbler3d-axial-length-flow",
+                 "3D tumbler of record, the same drum at two periodic axial lengths: the flowing-layer thickness "
+                 "(in d) does not depend on it",
+                 "tumbler3d_axial_length_flow", "", [](const Reference& ref) {
+                   return axial_length_pairs(
+                       ref, "flowing_layer_thickness_d",
+                       [](const RecordedRun& r) { return num(r.summary.value("flowing_layer_thickness_d", nlohmann::json())); },
+                       [](const RecordedRun&) { return std::nan(""); });
+                 }});
+}
+
 // h of an incline run [m], twice its batch-means standard error added.
 Point incline_h(const Candidate& c) {
   Point p;
@@ -663,6 +762,7 @@ void add_paper_claims(Tier tier, std::vector<Claim>& out) {
   if (tier != Tier::paper) return;
   add_tumbler2d(out);
   add_tumbler3d(out);
+  add_tumbler3d_axial(out);
   add_nath3d(out);
 }
 
