@@ -379,11 +379,19 @@ BOOST_AUTO_TEST_CASE(every_shipped_scene_and_sweep_case_parses) {
     if (entry.path().parent_path().filename() == "sweeps") {
       const Sweep sweep = load_sweep(path);
       for (const auto& c : sweep.cases) {
-        BOOST_CHECK_NO_THROW(load_scene(sweep.scene, c.sets));
+        try {
+          load_scene(sweep.scene, c.sets);
+        } catch (const InputError& e) {
+          BOOST_ERROR(path << ", case " << c.name << ": " << e.what());
+        }
         ++cases;
       }
     } else {
-      BOOST_CHECK_NO_THROW(load_scene(path));
+      try {
+        load_scene(path);
+      } catch (const InputError& e) {
+        BOOST_ERROR(e.what());
+      }
       ++scenes;
     }
   }

@@ -53,6 +53,31 @@ BOOST_AUTO_TEST_CASE(cases_are_the_combinations_in_order) {
   BOOST_TEST(sw.cases[3].sets == expected, boost::test_tools::per_element());
 }
 
+BOOST_AUTO_TEST_CASE(groups_add_their_own_set_and_vary_to_the_shared_ones) {
+  // The paper's 2D incline: 160 d long for the small ratios, 300 d from d_t/d = 8.
+  write("scene.toml", "[scene]\ntype = \"incline\"\n");
+  const Sweep sw = load_sweep(write("groups.toml", R"(scene = "scene.toml"
+[set]
+"run.duration" = 2.5
+[[group]]
+[group.vary]
+"scene.size_ratio" = [2, 4]
+[[group]]
+[group.set]
+"incline.length" = 300
+[group.vary]
+"scene.size_ratio" = [8]
+)"));
+  BOOST_REQUIRE(sw.cases.size() == 3u);
+  BOOST_TEST(sw.cases[0].name == "size_ratio-2");
+  BOOST_TEST(sw.cases[1].name == "size_ratio-4");
+  BOOST_TEST(sw.cases[2].name == "size_ratio-8");
+  const std::vector<std::string> first = {"run.duration=2.5", "scene.size_ratio=2"};
+  BOOST_TEST(sw.cases[0].sets == first, boost::test_tools::per_element());
+  const std::vector<std::string> last = {"run.duration=2.5", "incline.length=300", "scene.size_ratio=8"};
+  BOOST_TEST(sw.cases[2].sets == last, boost::test_tools::per_element());
+}
+
 BOOST_AUTO_TEST_CASE(no_vary_is_one_case) {
   write("scene.toml", "[scene]\ntype = \"incline\"\n");
   const Sweep sw = load_sweep(write("one.toml", "scene = \"scene.toml\"\n[set]\n\"run.seed\" = 3\n"));
@@ -73,6 +98,11 @@ BOOST_AUTO_TEST_CASE(bad_sweep_files_are_refused_naming_the_key) {
   BOOST_TEST(mentions(refusal("scene = \"scene.toml\"\n[vary]\n\"run.seed\" = []\n"), "vary.run.seed"));
   BOOST_TEST(mentions(refusal("scene = \"scene.toml\"\n[vary]\n\"run.seed\" = [{a = 1}]\n"), "vary.run.seed"));
   BOOST_TEST(mentions(refusal("scene = \"scene.toml\"\n[set]\n\"run.seed\" = 1\n[vary]\n\"run.seed\" = [1, 2]\n"),
-                      "also in [set]"));
+                      "also set ([set]"));
+  const std::string groups = "scene = \"scene.toml\"\n[[group]]\n[group.vary]\n\"run.seed\" = [1]\n";
+  BOOST_TEST(mentions(refusal(groups + "[[group]]\n[group.vary]\n\"run.seed\" = [1]\n"), "share the folder"));
+  BOOST_TEST(mentions(refusal(groups + "[[group]]\nstride = 2\n"), "group[2].stride"));
+  BOOST_TEST(mentions(refusal("scene = \"scene.toml\"\n[set]\n\"run.seed\" = 1\n[[group]]\n[group.set]\n\"run.seed\" = 2\n"),
+                      "group[1].set.run.seed"));
   BOOST_TEST(mentions(refusal("scene = \"scene.toml\"\n[vary]\n\"run.seed\" = [1, \"1\"]\n"), "share the folder"));
 }

@@ -39,13 +39,62 @@ std::string fragment(const std::string& key, const std::string& value) {
   return out;
 }
 
+// key=value texts of a [set] table (prefix names it in errors).
+std::vector<std::string> set_entries(const std::string& path, const toml::node* set, const std::string& prefix) {
+  std::vector<std::string> out;
+  if (!set) return out;
+  if (!set->is_table()) throw InputError(path, prefix, "must be a table of key = value" + line_of(*set));
+  for (const auto& [k, node] : *set->as_table()) {
+    const std::string v = as_text(node);
+    if (v.empty() && !node.is_string())
+      throw InputError(path, prefix + "." + std::string(k.str()), "must be a number, a string or a boolean" + line_of(node));
+    out.push_back(std::string(k.str()) + "=" + v);
+  }
+  return out;
+}
+
+bool sets_key(const std::vector<std::string>& sets, const std::string& key) {
+  for (const auto& s : sets)
+    if (s.starts_with(key + "=")) return true;
+  return false;
+}
+
+// Every combination of a [vary] table's values on top of `cases`, key by
+// key: the last key varies fastest.
+void combine(const std::string& path, const toml::node* vary, const std::string& prefix,
+             std::vector<SweepCase>& cases) {
+  if (!vary) return;
+  if (!vary->is_table()) throw InputError(path, prefix, "must be a table of key = [values]" + line_of(*vary));
+  for (const auto& [k, node] : *vary->as_table()) {
+    const std::string key(k.str());
+    if (!cases.empty() && sets_key(cases.front().sets, key))
+      throw InputError(path, prefix + "." + key, "is also set ([set] or an outer [vary]); give it in one of them");
+    const toml::array* values = node.as_array();
+    if (!values || values->empty())
+      throw InputError(path, prefix + "." + key, "must be a non-empty array of values" + line_of(node));
+    std::vector<SweepCase> next;
+    for (const SweepCase& c : cases)
+      for (const auto& v : *values) {
+        const std::string text = as_text(v);
+        if (text.empty() && !v.is_string())
+          throw InputError(path, prefix + "." + key, "values must be numbers, strings or booleans" + line_of(v));
+        SweepCase d = c;
+        d.name += (d.name.empty() ? "" : "_") + fragment(key, text);
+        d.sets.push_back(key + "=" + text);
+        next.push_back(std::move(d));
+      }
+    cases = std::move(next);
+  }
+}
+
 }  // namespace
 
 Sweep load_sweep(const std::string& path) {
   const toml::table root = read_toml_file(path, "sweep file");
   for (const auto& [k, node] : root)
-    if (k.str() != "scene" && k.str() != "set" && k.str() != "vary")
-      throw InputError(path, std::string(k.str()), "unknown key" + line_of(node) + "; allowed: scene, [set], [vary]");
+    if (k.str() != "scene" && k.str() != "set" && k.str() != "vary" && k.str() != "group")
+      throw InputError(path, std::string(k.str()),
+                       "unknown key" + line_of(node) + "; allowed: scene, [set], [vary], [[group]]");
 
   Sweep sw;
   sw.file = path;
@@ -54,41 +103,37 @@ Sweep load_sweep(const std::string& path) {
   sw.scene = (fs::path(path).parent_path() / *scene).lexically_normal().string();
   if (!fs::exists(sw.scene)) throw InputError(path, "scene", "no scene file at " + sw.scene);
 
-  std::vector<std::string> shared;
-  if (const toml::node* set = root.get("set")) {
-    if (!set->is_table()) throw InputError(path, "set", "must be a table of key = value" + line_of(*set));
-    for (const auto& [k, node] : *set->as_table()) {
-      const std::string v = as_text(node);
-      if (v.empty() && !node.is_string())
-        throw InputError(path, "set." + std::string(k.str()), "must be a number, a string or a boolean" + line_of(node));
-      shared.push_back(std::string(k.str()) + "=" + v);
-    }
-  }
-  // The combinations, built key by key: the last key varies fastest.
-  sw.cases = {SweepCase{"", shared}};
-  if (const toml::node* vary = root.get("vary")) {
-    if (!vary->is_table()) throw InputError(path, "vary", "must be a table of key = [values]" + line_of(*vary));
-    for (const auto& [k, node] : *vary->as_table()) {
-      const std::string key(k.str());
-      if (root["set"][key]) throw InputError(path, "vary." + key, "is also in [set]; give it in one of them");
-      const toml::array* values = node.as_array();
-      if (!values || values->empty())
-        throw InputError(path, "vary." + key, "must be a non-empty array of values" + line_of(node));
-      std::vector<SweepCase> next;
-      for (const SweepCase& c : sw.cases)
-        for (const auto& v : *values) {
-          const std::string text = as_text(v);
-          if (text.empty() && !v.is_string())
-            throw InputError(path, "vary." + key, "values must be numbers, strings or booleans" + line_of(v));
-          SweepCase d = c;
-          d.name += (d.name.empty() ? "" : "_") + fragment(key, text);
-          d.sets.push_back(key + "=" + text);
-          next.push_back(std::move(d));
+  const std::vector<std::string> shared = set_entries(path, root.get("set"), "set");
+  std::vector<SweepCase> top = {SweepCase{"", shared}};
+  combine(path, root.get("vary"), "vary", top);
+  if (const toml::node* groups = root.get("group")) {
+    // Each [[group]] adds its own [set] and [vary] to every top-level case.
+    const toml::array* list = groups->as_array();
+    if (!list || list->empty() || !list->is_array_of_tables())
+      throw InputError(path, "group", "must be one or more [[group]] tables" + line_of(*groups));
+    for (std::size_t g = 0; g < list->size(); ++g) {
+      const toml::table& t = *list->get(g)->as_table();
+      const std::string prefix = fmt::format("group[{}]", g + 1);
+      for (const auto& [k, node] : t)
+        if (k.str() != "set" && k.str() != "vary")
+          throw InputError(path, prefix + "." + std::string(k.str()), "unknown key" + line_of(node) + "; allowed: [set], [vary]");
+      std::vector<SweepCase> cases = top;
+      const std::vector<std::string> own = set_entries(path, t.get("set"), prefix + ".set");
+      for (SweepCase& c : cases)
+        for (const std::string& e : own) {
+          const std::string key = e.substr(0, e.find('='));
+          if (sets_key(c.sets, key))
+            throw InputError(path, prefix + ".set." + key, "is also set or varied outside the group; give it in one place");
+          c.sets.push_back(e);
         }
-      sw.cases = std::move(next);
+      combine(path, t.get("vary"), prefix + ".vary", cases);
+      sw.cases.insert(sw.cases.end(), cases.begin(), cases.end());
     }
+  } else {
+    sw.cases = std::move(top);
   }
-  if (sw.cases.size() == 1 && sw.cases[0].name.empty()) sw.cases[0].name = "case";
+  for (SweepCase& c : sw.cases)
+    if (c.name.empty()) c.name = "case";
   std::set<std::string> names;
   for (const auto& c : sw.cases)
     if (!names.insert(c.name).second)

@@ -12,6 +12,20 @@
 //
 // Each case is the scene with `--set` overrides, and a folder name made of
 // the varied keys' last parts and values ("size_ratio-8_release-bottom").
+//
+// Where a figure needs different settings for part of its points (the 2D
+// incline is 160 d long up to d_t/d = 6 and 300 d beyond), [[group]] tables
+// each add their own [set] and [vary] to the shared ones; the cases are those
+// of every group in order:
+//
+//   [[group]]
+//   [group.vary]
+//   "scene.size_ratio" = [1.5, 2, 4, 6]
+//   [[group]]
+//   [group.set]
+//   "incline.length" = 300
+//   [group.vary]
+//   "scene.size_ratio" = [8, 10, 12]
 #pragma once
 
 #include <string>
@@ -33,7 +47,8 @@ struct Sweep {
 // Reads and expands a sweep file. Throws InputError naming the file and the
 // key on a syntax error, a missing scene, an unknown table, a [vary] entry
 // that is not a non-empty array of numbers, strings or booleans, or a key
-// both set and varied. Keys are checked against the scene schema when the
+// both set and varied (or set in a group and outside it), an unknown key in
+// a group, or two cases with the same folder name. Keys are checked against the scene schema when the
 // cases are run, as any --set is.
 Sweep load_sweep(const std::string& path);
 
