@@ -17,6 +17,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <string>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -261,9 +262,56 @@ nlohmann::json timing_json(const FlowTiming& t) {
           {"neighbour_rebuilds", t.rebuilds}};
 }
 
+// ---- fill-incline3d (issue 4): the hybrid event-driven/DEM fill against DEM alone ----
+// Wall time from the random dilute placement to a settled bed on the thin 3D
+// incline's scene (experiments/bench/incline3d-thin.toml), each fill once, one
+// thread; the settled beds' bulk packing fraction and h_max compared.
+int bench_fill_incline(const std::string& out_dir) {
+  const fs::path scene_path = fs::path(GRANSEG_SOURCE_DIR) / "experiments" / "bench" / "incline3d-thin.toml";
+  SceneDescription scene = load_scene(scene_path.string(), {});
+  scene.run.threads = 1;
+  auto bed_json = [](const InclineFillResult& r) {
+    return nlohmann::json{{"wall_seconds", r.wall_seconds},     {"packing_fraction", r.packing_fraction},
+                          {"h_max", r.h_max},                   {"h_max_d", r.h_max_d},
+                          {"beads", r.beads},                   {"base_beads", r.base_beads},
+                          {"kinetic_energy_per_bead", r.kinetic_energy_per_bead},
+                          {"preparation", r.preparation}};
+  };
+  std::map<std::string, InclineFillResult> beds;
+  for (const char* fill : {"hybrid", "dem"}) {
+    scene.incline.fill = std::string(fill) == "hybrid" ? InclineFill::hybrid : InclineFill::dem;
+    std::cerr << "fill-incline3d: " << fill << " fill...\n";
+    beds[fill] = fill_incline(scene);
+  }
+  const InclineFillResult& h = beds["hybrid"];
+  const InclineFillResult& d = beds["dem"];
+  const double ratio = d.wall_seconds / h.wall_seconds;
+  const double dphi = h.packing_fraction / d.packing_fraction - 1;
+  const double dh = h.h_max_d - d.h_max_d;
+  std::cout << fmt::format(
+      "fill-incline3d ({} beads): DEM alone {:.1f} s, hybrid {:.1f} s (event-driven {:.1f} s to t = {:.3f} s, then "
+      "DEM {:.1f} s), ratio {:.2f} (target >= 5)\n"
+      "  packing fraction: DEM {:.4f}, hybrid {:.4f}, difference {:+.2f} % (target within 1 %)\n"
+      "  h_max: DEM {:.2f} d, hybrid {:.2f} d, difference {:+.2f} d (target within 0.5 d)\n",
+      d.beads, d.wall_seconds, h.wall_seconds, h.preparation["event_driven"]["wall_seconds"].get<double>(),
+      h.preparation["event_driven"]["handover_time"].get<double>(),
+      h.preparation["settle_wall_seconds"].get<double>(), ratio, d.packing_fraction, h.packing_fraction, 100 * dphi,
+      d.h_max_d, h.h_max_d, dh);
+  write_bench(out_dir, "fill-incline3d", 1,
+              {{"scene", scene_path.string()},
+               {"hybrid", bed_json(h)},
+               {"dem", bed_json(d)},
+               {"wall_ratio_dem_over_hybrid", ratio},
+               {"packing_fraction_relative_difference", dphi},
+               {"h_max_difference_d", dh},
+               {"targets", {{"wall_ratio_min", 5.0}, {"packing_fraction_relative", 0.01}, {"h_max_d", 0.5}}}});
+  return 0;
+}
+
 // `steps`: timed steps (DEM cases) or timed collisions (edmd-hs).
 int bench_command(const std::string& name, const std::string& out_dir, std::uint64_t steps, int threads) {
   fs::create_directories(out_dir);
+  if (name == "fill-incline3d") return bench_fill_incline(out_dir);
   if (name == "edmd-hs") {
     const EdmdBenchResult r = bench_edmd_hs(steps);
     write_bench(out_dir, name, 1,
@@ -279,7 +327,7 @@ int bench_command(const std::string& name, const std::string& out_dir, std::uint
   const fs::path scene_path = fs::path(GRANSEG_SOURCE_DIR) / "experiments" / "bench" / (name + ".toml");
   if (!fs::exists(scene_path))
     throw InputError(scene_path.string(), "",
-                     "no such benchmark '" + name + "' (known: edmd-hs and the scene files of experiments/bench/)");
+                     "no such benchmark '" + name + "' (known: edmd-hs, fill-incline3d and the scene files of experiments/bench/)");
   SceneDescription scene = load_scene(scene_path.string(), {});
   scene.run.threads = threads;
   if (scene.type == SceneType::tumbler) {
@@ -353,7 +401,10 @@ int main(int argc, char** argv) {
   tile->add_option("--out", tile_out, "LAMMPS data file to write")->required();
 
   auto* bench = app.add_subcommand("bench", "time a benchmark case");
-  bench->add_option("case", bench_name, "benchmark: edmd-hs, or a scene of experiments/bench/ (incline3d-thin, incline3d-scale, tumbler2d, ...)")->required();
+  bench->add_option("case", bench_name,
+                    "benchmark: edmd-hs, fill-incline3d (hybrid against DEM fill), or a scene of experiments/bench/ "
+                    "(incline3d-thin, incline3d-scale, tumbler2d, ...)")
+      ->required();
   bench->add_option("--out", bench_out, "where the settled state and the figures go");
   bench->add_option("--steps", bench_steps, "timed steps (edmd-hs: timed collisions, use ~5e6)");
   bench->add_option("--threads", bench_threads, "threads of the DEM step")->check(CLI::Range(1, 64));

@@ -165,6 +165,10 @@ std::vector<SchemaKey> make_schema() {
            left_open(0, 1000), "give up settling the bed after this [s]"),
       real("incline.settle_kinetic_energy", [](auto& s) -> auto& { return s.incline.settle_kinetic_energy; },
            open(0, inf), "the bed is settled below this kinetic energy per bead [J]"),
+      enumeration("incline.fill", [](auto& s) -> auto& { return s.incline.fill; }, {"dem", "hybrid"},
+                  "how the random placement falls into a bed: dem (DEM throughout) or hybrid (event-driven hard "
+                  "spheres with the same e and the TC model at t_c until the collision rate per falling bead "
+                  "reaches 0.1 / t_c, then DEM to the settled state)"),
 
       real("tumbler.inner_diameter", [](auto& s) -> auto& { return s.tumbler.inner_diameter; }, left_open(0, 10),
            "diameter D inside the wall [m]; wall-bead centres on D + d, the drum with its wall D + 2d"),

@@ -18,6 +18,8 @@ enum class NormalModel {
 };
 enum class TracerRelease { surface, bottom, random };
 enum class TracerStart { random, point };
+// How the incline's random dilute placement becomes a settled bed.
+enum class InclineFill { dem, hybrid };
 
 struct ContactParams {
   NormalModel model = NormalModel::constant_collision_time;
@@ -64,6 +66,9 @@ struct InclineParams {
   double fill_height_factor = 2.5;   // random placement box height / target thickness
   double settle_max_time = 3.0;      // [s] give up settling after this
   double settle_kinetic_energy = 1e-7;  // [J per bead] settled below this
+  // dem: the fall is DEM from the start. hybrid: event-driven hard spheres
+  // (same e, TC model with t_c) until contacts start to last, then DEM.
+  InclineFill fill = InclineFill::dem;
 };
 
 // The half-filled rotating tumbler (scene/tumbler.hpp). Its axis is the y

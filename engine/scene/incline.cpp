@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "event/edmd_deposit.hpp"
 #include "io/checkpoint.hpp"
 #include "io/input_error.hpp"
 #include "observables/energy_audit.hpp"
@@ -22,6 +23,27 @@ namespace granseg {
 namespace {
 
 using Clock = SceneClock;
+
+// Hybrid fill (incline.fill = "hybrid"): the event-driven stage hands over to
+// DEM at the end of the first window of kHandoverWindow collision times in
+// which the collisions per falling (not yet frozen) bead per t_c reach
+// kHandoverRate. Beads falling from the dilute placement hardly collide (they
+// start at rest and fall alike), while a bead resting on others in a
+// hard-sphere bed is hit again within t_c (the TC model then makes the hits
+// elastic): its rate is at least 1 / t_c. A rate of 0.1 / t_c thus says that
+// about a tenth of the falling beads already lie in lasting contacts: the bed
+// has begun and hard spheres stop modelling it (a lasting contact is not a
+// collision). Measured on the thin 3D incline (granseg bench fill-incline3d):
+// the rate first passes 0.1 / t_c at 0.15 s, while beads still rain in; past
+// the rain it climbs steadily (beads chattering on the bed) to 1 / t_c at
+// 0.6 s. Handing over later costs more than it saves: at 0.3 / t_c (0.27 s)
+// the event-driven stage took 7.6 s and the DEM then needed 0.2 s more to
+// settle the frictionless hard-sphere bed (83 s), against 0.14 s (~50 s) after
+// a handover at 0.1 / t_c. The window, 100 t_c (0.01 s for the paper's t_c),
+// is short against the fall (~0.2 s) and holds ~10^5 collisions of the 7,800
+// bead bed at the threshold, so the rate is not noise.
+constexpr double kHandoverRate = 0.1;
+constexpr double kHandoverWindow = 100.0;
 
 template <int D>
 double horizontal_area(const Box<D>& box) {
@@ -94,6 +116,8 @@ class Incline {
     } else {
       make_box();
       place_beads_at_random();
+      preparation_["fill"] = s_.incline.fill == InclineFill::hybrid ? "hybrid" : "dem";
+      if (s_.incline.fill == InclineFill::hybrid) fill_event_driven();
       settle();
     }
     bool has_tracers = false;
@@ -148,6 +172,36 @@ class Incline {
   }
 
   LammpsData state() const { return to_lammps_data<D>(sys_.p, sys_.box, s_, "granseg incline state"); }
+
+  // The prepared bed's packing profile (every bead, base included, as the
+  // flow's profiles) and its free surface.
+  InclineFillResult bed() const {
+    const auto& p = sys_.p;
+    const double bin = s_.run.profile_bin * d_;
+    std::vector<double> vol;
+    InclineFillResult r;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double z = p.x[i][D - 1], rad = p.radius[i];
+      const auto b0 = static_cast<std::size_t>(std::max(0.0, std::floor((z - rad) / bin)));
+      const auto b1 = static_cast<std::size_t>(std::max(0.0, std::floor((z + rad) / bin)));
+      if (b1 >= vol.size()) vol.resize(b1 + 1, 0.0);
+      for (std::size_t b = b0; b <= b1; ++b) vol[b] += volume_in_slab<D>(rad, z, b * bin, (b + 1) * bin);
+      r.base_beads += p.is_wall(i);
+    }
+    std::vector<double> zc(vol.size()), phi(vol.size());
+    for (std::size_t b = 0; b < vol.size(); ++b) {
+      zc[b] = (b + 0.5) * bin;
+      phi[b] = vol[b] / (horizontal_area<D>(sys_.box) * bin);
+    }
+    const FreeSurface fs = free_surface_height(zc, phi, d_);
+    r.preparation = preparation_;
+    r.beads = p.size();
+    r.h_max = fs.h_max;
+    r.h_max_d = fs.h_max_d;
+    r.packing_fraction = fs.bulk;
+    r.kinetic_energy_per_bead = mobile_kinetic_energy_per_bead();
+    return r;
+  }
 
   FlowTiming time_flow(std::uint64_t warmup, std::uint64_t steps) {
     tilt();
@@ -286,9 +340,74 @@ class Incline {
     return mobile ? sys_.kinetic_energy() / double(mobile) : 0.0;
   }
 
+  // The hybrid fill's first stage: the placed beads fall as hard spheres onto
+  // the sticky floor (event/edmd_deposit.hpp, same e, TC model at t_c) until
+  // the handover criterion above; the state is then the DEM's, velocities as
+  // flown, frozen beads as wall beads, the clock at the handover time.
+  void fill_event_driven() {
+    const auto t0 = Clock::now();
+    const double tc = s_.contact.collision_time;
+    EdmdDeposit<D> ed(sys_.p, sys_.box, {s_.contact.restitution, tc, s_.material.gravity});
+    const double window = kHandoverWindow * tc;
+    std::uint64_t before = 0;
+    double rate = 0.0;
+    bool criterion_met = false;
+    auto last_report = t0;
+    while (ed.time() < s_.incline.settle_max_time) {
+      const std::size_t falling = ed.size() - ed.static_count();
+      if (falling == 0) break;
+      ed.run_until(ed.time() + window);
+      const std::uint64_t c = ed.counters().collisions;
+      rate = double(c - before) / (double(falling) * window) * tc;
+      before = c;
+      if (rate >= kHandoverRate) {
+        criterion_met = true;
+        break;
+      }
+      if (hooks_.progress && seconds_since(last_report) > s_.run.progress_interval) {
+        last_report = Clock::now();
+        hooks_.progress({"filling (event-driven)", ed.time(), s_.incline.settle_max_time,
+                         double(ed.counters().collisions) / seconds_since(t0), 0.0,
+                         fmt::format("{:.3f} collisions per falling bead per t_c, {} frozen, {:.1f} s", rate,
+                                     ed.counters().frozen, seconds_since(t0))});
+      }
+    }
+    const double gap = ed.min_gap();
+    const Vec momentum_ed = ed.momentum();
+    ed.write_to(sys_.p);
+    Vec momentum_dem = Vec::Zero();
+    for (std::size_t i = 0; i < sys_.p.size(); ++i)
+      if (!sys_.p.is_wall(i)) momentum_dem += sys_.p.mass[i] * sys_.p.v[i];
+    sys_.time = ed.time();
+    const auto& k = ed.counters();
+    preparation_["event_driven"] = {
+        {"handover_time", ed.time()},
+        {"handover_criterion_met", criterion_met},
+        {"handover_rate_per_contact_time", rate},
+        {"handover_threshold", kHandoverRate},
+        {"window_contact_times", kHandoverWindow},
+        {"collisions", k.collisions},
+        {"static_collisions", k.static_collisions},
+        {"tc_elastic_collisions", k.tc_elastic},
+        {"frozen_beads", k.frozen},
+        {"cell_crossings", k.cell_crossings},
+        {"stale_predictions", k.stale},
+        {"dissipated_energy", k.dissipated},
+        {"frozen_kinetic_energy", k.frozen_energy},
+        {"min_gap_d", gap / d_},
+        {"momentum_handover_difference", (momentum_dem - momentum_ed).norm()},
+        {"momentum_norm", momentum_ed.norm()},
+        {"wall_seconds", seconds_since(t0)}};
+    // Hard spheres never overlap; more than round-off means a broken engine.
+    if (gap < -1e-9 * d_)
+      throw std::runtime_error(fmt::format("event-driven fill: beads overlap by {:.3g} d at the handover", -gap / d_));
+  }
+
   // Falls under vertical gravity on the sticky plane until the kinetic energy
-  // per mobile bead is below incline.settle_kinetic_energy.
+  // per mobile bead is below incline.settle_kinetic_energy (not before 0.1 s
+  // from the placement; the hybrid fill's DEM stage starts at its handover time).
   void settle() {
+    const double t_start = sys_.time;
     sys_.gravity.setZero();
     sys_.gravity[D - 1] = -s_.material.gravity;
     sys_.sticky_plane = true;
@@ -314,6 +433,7 @@ class Incline {
     }
     preparation_["settled"] = settled;
     preparation_["settle_time"] = sys_.time;
+    preparation_["dem_settle_time"] = sys_.time - t_start;
     preparation_["settle_steps"] = sys_.steps;
     preparation_["settle_wall_seconds"] = seconds_since(t0);
     preparation_["settle_kinetic_energy_per_bead"] = mobile_kinetic_energy_per_bead();
@@ -645,6 +765,19 @@ LammpsData prepare_incline(const SceneDescription& s, const RunHooks& hooks) {
     Incline<Sys> scene(s, hooks);
     scene.prepare();
     return scene.state();
+  });
+}
+
+InclineFillResult fill_incline(const SceneDescription& s) {
+  return dispatch_system(s, [&]<class Sys>() {
+    RunHooks none;
+    Incline<Sys> scene(s, none);
+    const auto t0 = SceneClock::now();
+    scene.prepare();
+    const double wall = seconds_since(t0);
+    InclineFillResult r = scene.bed();
+    r.wall_seconds = wall;
+    return r;
   });
 }
 

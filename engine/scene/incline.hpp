@@ -27,6 +27,18 @@ RunOutput run_incline(const SceneDescription& s, const RunHooks& hooks, std::spa
 // released), as a LAMMPS data file's content: for side-by-side runs.
 LammpsData prepare_incline(const SceneDescription& s, const RunHooks& hooks);
 
+// The bed that steps 1 and 2 prepare (random placement, fill by
+// incline.fill, tracers), measured: for the fill benchmark.
+struct InclineFillResult {
+  nlohmann::json preparation;          // as in a run's summary.json
+  double wall_seconds = 0.0;           // placement to settled bed (tracers included)
+  double h_max = 0.0, h_max_d = 0.0;   // free surface (observables/series_analysis.hpp)
+  double packing_fraction = 0.0;       // bulk packing fraction of the settled bed
+  double kinetic_energy_per_bead = 0.0;
+  std::size_t beads = 0, base_beads = 0;
+};
+InclineFillResult fill_incline(const SceneDescription& s);
+
 // Flows the prepared state of `s` for `steps` steps without observers and
 // returns particle-steps per second of the timed part (after `warmup` steps).
 // (FlowTiming: scene/run_output.hpp.)

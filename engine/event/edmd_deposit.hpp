@@ -1,0 +1,528 @@
+// Event-driven deposition: hard disks (2D) or spheres (3D) falling under a
+// vertical gravity g onto a sticky floor at z = 0 (z = Dim<D>::vertical),
+// periodic along x (and y), open upwards. A bead that reaches z = its radius
+// freezes there: it becomes a static bead (at rest, infinite mass, no more
+// flight), as the DEM incline's sticky plane makes its rough base. Beads given
+// with inv_mass 0 start static. Writes no files.
+//
+// The scheme is EdmdSystem's (event/edmd_system.hpp: one scheduled event per
+// bead, lazy states, collision counters, TC model), with three additions:
+//  - the floor event of a bead in the bottom cell layer, a quadratic in time
+//    solved like a cell crossing (flight::first_exit_time);
+//  - contacts of a falling bead with a static one: the relative motion is a
+//    parabola, |r + u s + a s^2|^2 = sigma^2 is a quartic in s, solved by
+//    isolating its monotone pieces (event/poly_roots.hpp) within the window
+//    where the vertical separation allows a contact at all;
+//  - a static bead has no events of its own, so the bead that freezes tells
+//    its falling neighbours of their contacts with it (a contact is otherwise
+//    known to whichever bead of the pair last changed course; a static bead
+//    never does again).
+// Static beads keep their collision counter from the moment they froze, so a
+// neighbour's prediction made against the bead still falling is found stale.
+// The TC model counts only the falling bead's last collision against a static
+// one: an infinite mass passes nothing on, so its other contacts do not make
+// this one part of a lasting contact.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/dim.hpp"
+#include "core/particles.hpp"
+#include "event/calendar.hpp"
+#include "event/flight.hpp"
+#include "event/poly_roots.hpp"
+
+namespace granseg {
+
+namespace flight {
+
+// Roots of A s^2 + B s + C (A > 0) without cancellation; false when none.
+inline bool quadratic_roots(double A, double B, double C, double& s1, double& s2) {
+  const double disc = B * B - 4 * A * C;
+  if (disc < 0) return false;
+  const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+  if (q == 0) {
+    s1 = s2 = 0;
+    return true;
+  }
+  s1 = q / A, s2 = C / q;
+  if (s1 > s2) std::swap(s1, s2);
+  return true;
+}
+
+// Time s in [0, s_max] until a bead on a parabola comes to distance sigma of
+// a fixed point; never when it does not. Relative position (point minus bead)
+// r(s) = r + u s + a s^2 (u = -v, a = -g/2, a != 0). A bead touching the point
+// collides now if approaching, and is otherwise looked at from then on (it may
+// fall back onto it).
+template <class Vec>
+double static_contact_time(const Vec& r, const Vec& u, const Vec& a, double sigma, double s_max) {
+  // Contact needs |r . n| <= sigma along n = a / |a|: a window [lo, hi] of two
+  // quadratics, as the separation along n grows as |a| s^2 eventually.
+  const double A = a.norm();
+  const Vec n = a / A;
+  const double rn = r.dot(n), un = u.dot(n);
+  double s1, s2;
+  // r . n - sigma <= 0 only between the roots (none: the bead stays more than
+  // sigma below the point).
+  if (!quadratic_roots(A, un, rn - sigma, s1, s2)) return never;
+  const double hi = std::min(s_max, s2);
+  double lo = rn - sigma > 0 ? std::max(0.0, s1) : 0.0;
+  if (rn + sigma < 0) {  // more than sigma above the point: from when it comes down to it
+    if (!quadratic_roots(A, un, rn + sigma, s1, s2)) return never;
+    lo = std::max(lo, s2);
+  }
+  if (!(lo <= hi) || hi < 0) return never;
+  // Across n the motion is straight: its closest approach in the window.
+  const Vec rp = r - rn * n, up = u - un * n;
+  const double uu = up.squaredNorm();
+  const double sc = uu > 0 ? std::clamp(-rp.dot(up) / uu, lo, hi) : lo;
+  if ((rp + up * sc).squaredNorm() > sigma * sigma) return never;
+  std::array<double, 5> c{r.squaredNorm() - sigma * sigma, 2 * r.dot(u), u.squaredNorm() + 2 * a.dot(r),
+                          2 * a.dot(u), a.squaredNorm()};
+  if (c[0] <= 0) {
+    if (c[1] < 0) return 0.0;  // overlapping by round-off and approaching
+    c[0] = 0;                  // touching and separating: the next fall counts
+  }
+  if (lo > 0 && poly::eval<4>(c, lo) <= 0) return lo;  // round-off at the window's edge
+  return poly::first_fall<4>(c, lo, hi, never);
+}
+
+}  // namespace flight
+
+struct DepositSettings {
+  double restitution = 1.0;   // normal restitution e, 0 < e <= 1
+  double contact_time = 0.0;  // t_c of the TC model; 0 switches it off
+  double gravity = 9.81;      // along -z [m/s^2], > 0
+};
+
+// Running totals since construction.
+struct DepositCounters {
+  std::uint64_t collisions = 0;
+  std::uint64_t static_collisions = 0;  // of those, against a static bead
+  std::uint64_t tc_elastic = 0;         // made elastic by the TC model (only counted when e < 1)
+  std::uint64_t frozen = 0;             // beads frozen on the floor
+  std::uint64_t cell_crossings = 0;
+  std::uint64_t stale = 0;
+  double dissipated = 0.0;      // kinetic energy lost in collisions
+  double frozen_energy = 0.0;   // kinetic energy of beads when they froze
+};
+
+template <int D>
+class EdmdDeposit {
+ public:
+  using Vec = typename Dim<D>::Vec;
+  static constexpr int dimension = D;
+  static constexpr int vz = Dim<D>::vertical;
+
+  // x (and y) periodic, z not; beads above z = their radius, not overlapping.
+  // The grid is laid out up to the highest bead; beads that rise above it stay
+  // in the top cell layer (correct, only slower).
+  EdmdDeposit(const Particles<D>& p, const Box<D>& box, DepositSettings settings)
+      : box_(box), settings_(settings) {
+    for (int k = 0; k < D; ++k)
+      if (box.periodic[k] != (k != vz)) throw std::invalid_argument("EdmdDeposit: need x (y) periodic, z not");
+    if (!(settings.restitution > 0 && settings.restitution <= 1) || settings.contact_time < 0 ||
+        !(settings.gravity > 0))
+      throw std::invalid_argument("EdmdDeposit: need 0 < restitution <= 1, contact_time >= 0, gravity > 0");
+    g_ = Vec::Zero();
+    g_[vz] = -settings.gravity;
+    const std::size_t n = p.size();
+    beads_.resize(n);
+    mass_ = p.mass;
+    image_ = p.image;
+    fixed_.assign(n, 0);
+    counter_.assign(n, 0);
+    last_collision_.assign(n, -std::numeric_limits<double>::infinity());
+    pred_.resize(n);
+    double r_max = 0, top = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      Bead& b = beads_[i];
+      b.x = p.x[i];
+      b.v = p.v[i];
+      b.t = 0;
+      b.r = p.radius[i];
+      fixed_[i] = p.inv_mass[i] == 0;
+      if (fixed_[i]) b.v.setZero();
+      r_max = std::max(r_max, b.r);
+      top = std::max(top, b.x[vz] + b.r);
+      for (int k = 0; k < D; ++k) {
+        if (k == vz) continue;
+        const double L = box.length(k);
+        const double s = std::floor((b.x[k] - box.lo[k]) / L);
+        b.x[k] -= s * L;
+        image_[i][k] += static_cast<int>(s);
+      }
+    }
+    const double reach = 2 * r_max * (1 + 1e-9);
+    for (int k = 0; k < D; ++k) {
+      if (k == vz) {
+        w_[k] = reach;
+        nc_[k] = std::max(1, static_cast<int>(std::ceil(top / reach)));
+        lo_[k] = 0;
+        continue;
+      }
+      const double fit = std::floor(box.length(k) / reach);
+      if (!(fit >= 3)) throw std::invalid_argument("EdmdDeposit: x (y) must span at least 3 largest diameters");
+      nc_[k] = static_cast<int>(fit);
+      w_[k] = box.length(k) / nc_[k];
+      lo_[k] = box.lo[k];
+    }
+    std::size_t cells = 1;
+    for (int k = 0; k < D; ++k) cells *= nc_[k];
+    head_.assign(cells, -1);
+    next_.assign(n, -1);
+    prev_.assign(n, -1);
+    cell_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int k = 0; k < D; ++k)
+        cell_[i][k] = std::clamp(static_cast<int>((beads_[i].x[k] - lo_[k]) / w_[k]), 0, nc_[k] - 1);
+      link(static_cast<std::int32_t>(i));
+    }
+    calendar_.reset(n);
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (!fixed_[i]) predict(i);
+  }
+
+  std::size_t size() const { return beads_.size(); }
+  double time() const { return now_; }
+  const DepositCounters& counters() const { return counters_; }
+  bool is_static(std::size_t i) const { return fixed_[i]; }
+  std::size_t static_count() const { return std::count(fixed_.begin(), fixed_.end(), char(1)); }
+
+  void run_until(double t_end) {
+    while (calendar_.next_time() <= t_end) step();
+    now_ = std::max(now_, t_end);
+  }
+  // One event (collision, crossing, freeze or stale prediction); false when none is left.
+  bool step_event() {
+    if (calendar_.next_time() == EventCalendar::never) return false;
+    step();
+    return true;
+  }
+  double next_event_time() const { return calendar_.next_time(); }
+
+  Vec position(std::size_t i) const {
+    const Bead& b = beads_[i];
+    if (fixed_[i]) return b.x;
+    const double dt = now_ - b.t;
+    return b.x + b.v * dt + 0.5 * dt * dt * g_;
+  }
+  Vec velocity(std::size_t i) const { return fixed_[i] ? Vec::Zero() : Vec(beads_[i].v + (now_ - beads_[i].t) * g_); }
+
+  double kinetic_energy() const {
+    double e = 0;
+    for (std::size_t i = 0; i < size(); ++i)
+      if (!fixed_[i]) e += 0.5 * mass_[i] * velocity(i).squaredNorm();
+    return e;
+  }
+  double potential_energy() const {  // of every bead, from z = 0 (static ones keep theirs)
+    double e = 0;
+    for (std::size_t i = 0; i < size(); ++i) e += mass_[i] * settings_.gravity * position(i)[vz];
+    return e;
+  }
+  Vec momentum() const {
+    Vec m = Vec::Zero();
+    for (std::size_t i = 0; i < size(); ++i)
+      if (!fixed_[i]) m += mass_[i] * velocity(i);
+    return m;
+  }
+
+  // Smallest surface gap over all pairs at the present time (< 0: overlap),
+  // and the lowest bead's gap to the floor.
+  double min_gap() const {
+    double gap = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < size(); ++i) {
+      const Vec xi = position(i);
+      gap = std::min(gap, xi[vz] - beads_[i].r);
+      for_cells(cell_[i], -1, 0, [&](std::int32_t j, const Vec& shift) {
+        if (static_cast<std::size_t>(j) <= i) return;
+        gap = std::min(gap, (position(j) + shift - xi).norm() - beads_[i].r - beads_[j].r);
+      });
+    }
+    return gap;
+  }
+
+  // The present state into p (same beads, same order): positions with their
+  // periodic images, velocities exactly as flown; static beads frozen
+  // (Particles::freeze: wall beads at rest).
+  void write_to(Particles<D>& p) const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      p.x[i] = position(i);
+      p.v[i] = velocity(i);
+      p.image[i] = image_[i];
+      if (fixed_[i] && !p.is_wall(i)) p.freeze(i);
+    }
+  }
+
+ private:
+  struct alignas(D == 3 ? 64 : 16) Bead {
+    Vec x, v;
+    double t, r;
+  };
+  struct Prediction {
+    double collision = EventCalendar::never;
+    double crossing = EventCalendar::never;  // next cell crossing, or the floor (axis < 0)
+    std::uint32_t partner = 0;
+    std::uint32_t partner_counter = 0;
+    int axis = 0;
+    int dir = 0;
+  };
+  using Cell = std::array<int, D>;
+
+  Box<D> box_;
+  DepositSettings settings_;
+  Vec g_;
+  double now_ = 0;
+  std::vector<Bead> beads_;
+  std::vector<double> mass_;
+  std::vector<std::array<int, D>> image_;
+  std::vector<char> fixed_;
+  std::vector<std::uint32_t> counter_;
+  std::vector<double> last_collision_;
+  std::vector<Prediction> pred_;
+  EventCalendar calendar_;
+  DepositCounters counters_;
+  // The cell grid: periodic across, bounded by the floor below and open
+  // above (the top layer holds everything higher).
+  Cell nc_{};
+  std::array<double, D> w_{}, lo_{};
+  std::vector<std::int32_t> head_, next_, prev_;
+  std::vector<Cell> cell_;
+
+  std::size_t index(const Cell& c) const {
+    std::size_t idx = c[D - 1];
+    for (int k = D - 2; k >= 0; --k) idx = idx * nc_[k] + c[k];
+    return idx;
+  }
+  void link(std::int32_t i) {
+    const std::size_t c = index(cell_[i]);
+    prev_[i] = -1;
+    next_[i] = head_[c];
+    if (head_[c] >= 0) prev_[head_[c]] = i;
+    head_[c] = i;
+  }
+  void unlink(std::int32_t i) {
+    if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
+    else head_[index(cell_[i])] = next_[i];
+    if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
+  }
+  // f(j, shift) for the beads of the cells around c (as CellGrid::for_cells);
+  // no cells below the floor or above the top layer.
+  template <class F>
+  void for_cells(const Cell& c, int fixed, int layer, F&& f) const {
+    Cell lo, hi;
+    for (int k = 0; k < D; ++k) lo[k] = -1, hi[k] = 1;
+    if (fixed >= 0) lo[fixed] = hi[fixed] = layer;
+    lo[vz] = std::max(lo[vz], -c[vz]);
+    hi[vz] = std::min(hi[vz], nc_[vz] - 1 - c[vz]);
+    if (lo[vz] > hi[vz]) return;
+    Cell o = lo;
+    for (;;) {
+      Cell n;
+      Vec shift = Vec::Zero();
+      for (int k = 0; k < D; ++k) {
+        n[k] = c[k] + o[k];
+        if (k == vz) continue;
+        if (n[k] < 0) n[k] += nc_[k], shift[k] = -box_.length(k);
+        else if (n[k] >= nc_[k]) n[k] -= nc_[k], shift[k] = box_.length(k);
+      }
+      for (std::int32_t j = head_[index(n)]; j >= 0; j = next_[j]) f(j, shift);
+      int k = 0;
+      while (k < D && o[k] == hi[k]) o[k] = lo[k], ++k;
+      if (k == D) break;
+      ++o[k];
+    }
+  }
+
+  void advance(std::uint32_t i) {
+    Bead& b = beads_[i];
+    const double dt = now_ - b.t;
+    b.x += b.v * dt + 0.5 * dt * dt * g_;
+    b.v += dt * g_;
+    b.t = now_;
+  }
+
+  double floor_time(const Bead& b) const {
+    return flight::first_exit_time(-0.5 * g_[vz], -b.v[vz], b.r - b.x[vz]);
+  }
+
+  // Earliest contact of falling bead i (at the present) with the beads of the
+  // given cells, improving on pred_[i].collision.
+  void search(std::uint32_t i, int fixed, int layer) {
+    const Bead& bi = beads_[i];
+    Prediction& P = pred_[i];
+    double best = P.collision - now_;
+    const double t_floor = floor_time(bi);  // it freezes then: nothing later counts
+    const Vec a = -0.5 * g_;
+    std::uint32_t partner = 0;
+    bool found = false;
+    for_cells(cell_[i], fixed, layer, [&](std::int32_t j, const Vec& shift) {
+      if (static_cast<std::uint32_t>(j) == i) return;
+      const Bead& bj = beads_[j];
+      double s;
+      if (fixed_[j]) {
+        s = flight::static_contact_time(Vec(bj.x + shift - bi.x), Vec(-bi.v), a, bi.r + bj.r,
+                                        std::min(best, t_floor));
+      } else {
+        const double dt = now_ - bj.t;
+        const Vec r = bj.x + bj.v * dt + 0.5 * dt * dt * g_ + shift - bi.x;
+        const Vec u = bj.v + dt * g_ - bi.v;
+        s = flight::contact_time(r, u, bi.r + bj.r);
+      }
+      if (s < best) best = s, partner = static_cast<std::uint32_t>(j), found = true;
+    });
+    if (found) {
+      P.collision = now_ + best;
+      P.partner = partner;
+      P.partner_counter = counter_[partner];
+    }
+  }
+
+  void predict_crossing(std::uint32_t i) {
+    const Bead& b = beads_[i];
+    Prediction& P = pred_[i];
+    double best = EventCalendar::never;
+    for (int k = 0; k < D; ++k) {
+      const double lo = lo_[k] + cell_[i][k] * w_[k], hi = lo + w_[k];
+      double up, down;
+      int down_axis = k;
+      if (k == vz) {
+        up = cell_[i][k] + 1 < nc_[k] ? flight::first_exit_time(0.5 * g_[k], b.v[k], b.x[k] - hi)
+                                      : EventCalendar::never;
+        if (cell_[i][k] > 0) {
+          down = flight::first_exit_time(-0.5 * g_[k], -b.v[k], lo - b.x[k]);
+        } else {
+          down = floor_time(b);
+          down_axis = -1;
+        }
+      } else {
+        up = b.v[k] > 0 ? std::max(0.0, (hi - b.x[k]) / b.v[k]) : EventCalendar::never;
+        down = b.v[k] < 0 ? std::max(0.0, (lo - b.x[k]) / b.v[k]) : EventCalendar::never;
+      }
+      if (up < best) best = up, P.axis = k, P.dir = 1;
+      if (down < best) best = down, P.axis = down_axis, P.dir = -1;
+    }
+    P.crossing = now_ + best;
+  }
+
+  void schedule(std::uint32_t i) { calendar_.schedule(i, std::min(pred_[i].collision, pred_[i].crossing)); }
+
+  void predict(std::uint32_t i) {
+    pred_[i].collision = EventCalendar::never;
+    search(i, -1, 0);
+    predict_crossing(i);
+    schedule(i);
+  }
+
+  void step() {
+    const std::uint32_t i = calendar_.next();
+    now_ = calendar_.next_time();
+    const Prediction& P = pred_[i];
+    if (P.crossing <= P.collision) {
+      if (P.axis < 0) freeze(i);
+      else cross(i);
+    } else if (counter_[P.partner] != P.partner_counter) {
+      ++counters_.stale;
+      advance(i);
+      predict(i);
+    } else {
+      collide(i, P.partner);
+    }
+  }
+
+  void cross(std::uint32_t i) {
+    advance(i);
+    Prediction& P = pred_[i];
+    const int k = P.axis, dir = P.dir;
+    unlink(static_cast<std::int32_t>(i));
+    int& c = cell_[i][k];
+    c += dir;
+    if (k != vz) {
+      if (c < 0) c = nc_[k] - 1, beads_[i].x[k] += box_.length(k), --image_[i][k];
+      else if (c >= nc_[k]) c = 0, beads_[i].x[k] -= box_.length(k), ++image_[i][k];
+    }
+    link(static_cast<std::int32_t>(i));
+    ++counters_.cell_crossings;
+    if (P.collision < EventCalendar::never && counter_[P.partner] == P.partner_counter) search(i, k, dir);
+    else {
+      P.collision = EventCalendar::never;
+      search(i, -1, 0);
+    }
+    predict_crossing(i);
+    schedule(i);
+  }
+
+  void freeze(std::uint32_t i) {
+    advance(i);
+    Bead& b = beads_[i];
+    counters_.frozen_energy += 0.5 * mass_[i] * b.v.squaredNorm();
+    ++counters_.frozen;
+    b.v.setZero();
+    fixed_[i] = 1;
+    ++counter_[i];  // predictions against it while falling are stale now
+    pred_[i] = Prediction{};
+    calendar_.schedule(i, EventCalendar::never);
+    // Its falling neighbours learn of their contacts with it now.
+    const Vec a = -0.5 * g_;
+    for_cells(cell_[i], -1, 0, [&](std::int32_t j, const Vec& shift) {
+      if (fixed_[j]) return;
+      const Bead& bj = beads_[j];
+      Prediction& Q = pred_[j];
+      const double dt = now_ - bj.t;
+      const Vec xj = bj.x + bj.v * dt + 0.5 * dt * dt * g_;
+      const Vec vj = bj.v + dt * g_;
+      const double s = flight::static_contact_time(Vec(b.x - shift - xj), Vec(-vj), a, b.r + bj.r,
+                                                   Q.collision - now_);
+      if (s < Q.collision - now_) {
+        Q.collision = now_ + s;
+        Q.partner = i;
+        Q.partner_counter = counter_[i];
+        schedule(static_cast<std::uint32_t>(j));
+      }
+    });
+  }
+
+  void collide(std::uint32_t i, std::uint32_t j) {
+    const bool wall = fixed_[j];
+    advance(i);
+    if (!wall) advance(j);
+    Bead& bi = beads_[i];
+    Bead& bj = beads_[j];
+    Vec r = bj.x - bi.x;
+    r += box_.minimum_image_shift(r);
+    const double dist = r.norm();
+    const Vec n = r / dist;
+    const Vec vj = wall ? Vec(Vec::Zero()) : bj.v;
+    const double un = (vj - bi.v).dot(n);
+    const double wi = 1 / mass_[i], wj = wall ? 0.0 : 1 / mass_[j];
+    const bool recent = now_ - last_collision_[i] < settings_.contact_time ||
+                        (!wall && now_ - last_collision_[j] < settings_.contact_time);
+    const double e = recent ? 1.0 : settings_.restitution;
+    if (recent && settings_.restitution < 1) ++counters_.tc_elastic;
+    const double J = (1 + e) * un / (wi + wj);
+    bi.v += J * wi * n;
+    counters_.dissipated += 0.5 * (1 - e * e) * un * un / (wi + wj);
+    ++counters_.collisions;
+    ++counter_[i];
+    last_collision_[i] = now_;
+    if (wall) {
+      ++counters_.static_collisions;
+    } else {
+      bj.v -= J * wj * n;
+      ++counter_[j];
+      last_collision_[j] = now_;
+    }
+    predict(i);
+    if (!wall) predict(j);
+  }
+};
+
+}  // namespace granseg
