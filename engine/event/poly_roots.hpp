@@ -41,12 +41,13 @@ double bisect(const std::array<double, N + 1>& c, double x0, double x1) {
   return x0;
 }
 
-// Every point in (a, b) where p changes sign (strictly positive on one side,
-// not on the other), ascending, into out; returns how many (at most N).
 template <std::size_t N>
-int sign_changes(const std::array<double, N + 1>& c, double a, double b, double* out) {
-  if (!(a < b)) return 0;
-  std::array<double, N + 1> cuts{};  // a, the derivative's sign changes, b
+int sign_changes(const std::array<double, N + 1>& c, double a, double b, double* out);
+
+// a, the points in (a, b) where the derivative changes sign, and b, ascending,
+// into cuts: p is monotone between neighbours. Returns how many (at most N + 1).
+template <std::size_t N>
+int monotone_cuts(const std::array<double, N + 1>& c, double a, double b, std::array<double, N + 1>& cuts) {
   int m = 0;
   cuts[m++] = a;
   if constexpr (N >= 2) {
@@ -55,6 +56,16 @@ int sign_changes(const std::array<double, N + 1>& c, double a, double b, double*
     for (int j = 0; j < k; ++j) cuts[m++] = crit[j];
   }
   cuts[m++] = b;
+  return m;
+}
+
+// Every point in (a, b) where p changes sign (strictly positive on one side,
+// not on the other), ascending, into out; returns how many (at most N).
+template <std::size_t N>
+int sign_changes(const std::array<double, N + 1>& c, double a, double b, double* out) {
+  if (!(a < b)) return 0;
+  std::array<double, N + 1> cuts{};
+  const int m = monotone_cuts<N>(c, a, b, cuts);
   int n = 0;
   bool prev = eval<N>(c, a) > 0;
   for (int j = 1; j < m; ++j) {
@@ -73,14 +84,7 @@ template <std::size_t N>
 double first_fall(const std::array<double, N + 1>& c, double a, double b, double none) {
   if (!(a < b)) return none;
   std::array<double, N + 1> cuts{};
-  int m = 0;
-  cuts[m++] = a;
-  if constexpr (N >= 2) {
-    std::array<double, N - 1> crit{};
-    const int k = sign_changes<N - 1>(derivative<N>(c), a, b, crit.data());
-    for (int j = 0; j < k; ++j) cuts[m++] = crit[j];
-  }
-  cuts[m++] = b;
+  const int m = monotone_cuts<N>(c, a, b, cuts);
   bool prev = eval<N>(c, a) > 0;
   for (int j = 1; j < m; ++j) {
     const bool now = eval<N>(c, cuts[j]) > 0;
