@@ -208,6 +208,7 @@ BOOST_AUTO_TEST_CASE(the_axial_length_claims_pair_runs_that_differ_only_in_the_a
   file_case(rec, "t3d-L20-other-ratio", drum(20, 0.5, 9.0, 8));  // another scene: never paired
   const ClaimResult rt = run_claim(rec, "tumbler3d-axial-length-rt");
   BOOST_TEST((rt.status == Status::pass), rt.note);
+  BOOST_TEST(rt.expected == 0.0);
   BOOST_TEST(rt.measured == 0.012, boost::test_tools::tolerance(1e-9));
   BOOST_TEST(rt.added_tolerance == 2 * std::hypot(0.001, 0.001), boost::test_tools::tolerance(1e-9));
   BOOST_TEST(rt.details.at("pairs").size() == 1u);

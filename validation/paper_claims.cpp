@@ -459,7 +459,7 @@ Measurement axial_length_pairs(const Reference& ref, const std::string& what,
     runs.push_back(&r);
   }
   Measurement m;
-  m.expected = *ref.value;
+  m.expected = 0.0;  // a difference between two runs; a target reference carries no value
   m.measured = NAN;
   nlohmann::json pairs = nlohmann::json::array();
   double worst = -INFINITY;
