@@ -169,10 +169,14 @@ Checkpoint first_checkpoint(const SceneDescription& s) {
 
 }  // namespace
 
-BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_continues_bitwise, T, Dims) {
-  constexpr int D = T::value;
+// Saves a system halfway, restores it into a fresh one and continues: the
+// same state as the run never stopped, on `threads` threads (the split of the
+// beads between threads must be made the same way after a restore).
+template <int D>
+void restored_system_continues_bitwise_on(int threads) {
   const int steps = 3000;
   auto straight = periodic_gas<D>(7);
+  straight.threads = threads;
   std::size_t large_pairs = 0;
   for (int k = 0; k < steps; ++k) {
     straight.step();
@@ -180,6 +184,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_continues_bitwise, T, Dims) {
   }
 
   auto first = periodic_gas<D>(7);
+  first.threads = threads;
   for (int k = 0; k < steps / 2; ++k) first.step();
   ArchiveWriter ar;
   first.save(ar);
@@ -189,16 +194,26 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_continues_bitwise, T, Dims) {
   resumed.restore(in);
   BOOST_TEST(in.at_end());
   require_identical<D>(first, resumed);  // the restore itself is exact
+  resumed.threads = threads;  // a run setting, not state
   for (int k = 0; k < steps / 2; ++k) resumed.step();
 
+  if (threads > 1) BOOST_TEST(straight.pairs.small.pairs.size() > 64u * threads);  // the step did split
   BOOST_TEST(straight.reorders > 5);  // the schedule of reorders crossed the checkpoint
   BOOST_TEST(large_pairs > 0);  // the large-bead block took part
   std::size_t in_contact = 0;
   for (const auto& st : straight.pairs.small.state) in_contact += st.overlap > 0 && st.zeta.squaredNorm() > 0;
   BOOST_TEST(in_contact > 10);  // tangential history is part of the state compared
-  BOOST_TEST_MESSAGE("D=" << D << " checkpoint " << saved.size() << " bytes, " << straight.p.size() << " beads, "
+  BOOST_TEST_MESSAGE("D=" << D << ", " << threads << " thread(s): checkpoint " << saved.size() << " bytes, " << straight.p.size() << " beads, "
                           << straight.reorders << " reorders, " << in_contact << " frictional contacts");
   require_identical<D>(straight, resumed);
+}
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_continues_bitwise, T, Dims) {
+  restored_system_continues_bitwise_on<T::value>(1);
+}
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_continues_bitwise_on_two_threads, T, Dims) {
+  restored_system_continues_bitwise_on<T::value>(2);
 }
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(bad_archives_are_refused, T, Dims) {
@@ -221,9 +236,10 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(bad_archives_are_refused, T, Dims) {
   BOOST_CHECK_THROW(frictionless.restore(in), ArchiveError);
 }
 
-BOOST_AUTO_TEST_CASE_TEMPLATE(resumed_incline_equals_uninterrupted, T, Dims) {
-  constexpr int D = T::value;
-  const SceneDescription s = checkpointed_bed<D>();
+template <int D>
+void resumed_incline_equals_uninterrupted_on(int threads) {
+  SceneDescription s = checkpointed_bed<D>();
+  s.run.threads = threads;
   // The uninterrupted run, without checkpoint hooks.
   const RunOutput straight = run_incline(s, {});
 
@@ -263,6 +279,16 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(resumed_incline_equals_uninterrupted, T, Dims) {
   BOOST_TEST(straight.summary["resumed_at_steps"].empty());
   // The preparation's record is carried over, its wall time included.
   BOOST_TEST(resumed.summary["preparation"] == resumed_twice.summary["preparation"]);
+}
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(resumed_incline_equals_uninterrupted, T, Dims) {
+  resumed_incline_equals_uninterrupted_on<T::value>(1);
+}
+
+// Two threads split the beads by the cost of their pairs at the last list
+// build (DemSystem::split_forces); a resumed run must split them the same way.
+BOOST_AUTO_TEST_CASE_TEMPLATE(resumed_incline_equals_uninterrupted_on_two_threads, T, Dims) {
+  resumed_incline_equals_uninterrupted_on<T::value>(2);
 }
 
 BOOST_AUTO_TEST_CASE(resume_with_another_scene_is_refused) {

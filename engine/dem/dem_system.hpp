@@ -130,7 +130,6 @@ class DemSystem {
     bool need_rebuild = false;
     const double max_disp2 = 0.25 * pairs.skin * pairs.skin;
     constexpr int vz = Dim<D>::vertical;
-    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
     double frozen = 0.0;
     double wall_work = 0.0;  // moving walls only
     [[maybe_unused]] double c0 = 1, s0 = 0, c1 = 1, s1 = 0;
@@ -138,9 +137,13 @@ class DemSystem {
       const double th0 = walls.angle(steps, dt), th1 = walls.angle(steps + 1, dt);
       c0 = std::cos(th0), s0 = std::sin(th0), c1 = std::cos(th1), s1 = std::sin(th1);
     }
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static) reduction(|| : need_rebuild) \
+    // Each thread integrates the beads whose forces it computes (split_):
+    // they stay in its core's cache between the two.
+    const int T = step_threads();
+#pragma omp parallel for num_threads(T) if (T > 1) schedule(static, 1) reduction(|| : need_rebuild) \
     reduction(+ : frozen, wall_work)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
+    for (int t = 0; t < T; ++t)
+    for (std::ptrdiff_t i = bead_begin(t, T); i < bead_begin(t + 1, T); ++i) {
       const double im = p.inv_mass[i];
       if (im == 0.0) {
         if constexpr (Walls::moves) {  // solid-body rotation, set from the closed form
@@ -173,8 +176,9 @@ class DemSystem {
     dissipated_.frozen += frozen;
     if (need_rebuild) rebuild();
     compute_forces();
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static) reduction(+ : wall_work)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
+#pragma omp parallel for num_threads(T) if (T > 1) schedule(static, 1) reduction(+ : wall_work)
+    for (int t = 0; t < T; ++t)
+    for (std::ptrdiff_t i = bead_begin(t, T); i < bead_begin(t + 1, T); ++i) {
       const double im = p.inv_mass[i];
       if (im == 0.0) {
         if constexpr (Walls::moves) {
@@ -291,6 +295,7 @@ class DemSystem {
     if (!ok) throw ArchiveError("inconsistent DEM state in the checkpoint (array sizes or pair indices)");
     pairs.images.set(box);
     workspaces_.clear();
+    split_ = {};
   }
 
  private:
@@ -309,6 +314,14 @@ class DemSystem {
     double wall_work = 0.0;                               // moving walls: impulse corrections' work
   };
   std::vector<Workspace> workspaces_;
+
+  // The force loop's split between threads (compute_forces): bead ranges
+  // own[t] and their first pairs first[t], made for `split_builds_`.
+  struct ForceSplit {
+    std::vector<std::size_t> own, first;
+    std::size_t builds = std::size_t(-1);
+  };
+  ForceSplit split_;
 
   static constexpr int normal_model_code() { return std::is_same_v<Normal, ConstantCollisionTime> ? 0 : 1; }
 
@@ -539,28 +552,78 @@ class DemSystem {
     }
   }
 
+  // Cuts the beads between T threads into contiguous ranges of about equal
+  // cost: the pairs a bead leads in the small block, and its integration if
+  // it moves. A pair in contact costs several times one that is only listed
+  // (the contact law, friction and the scatter against a distance test), so
+  // pairs are weighted by whether they touched at the last list build: from
+  // x_built_, which checkpoints keep, so a resumed run cuts exactly as the
+  // uninterrupted one. Made once per build. Measured on the thin incline:
+  // halves by pair count left the thread with the base (dense, all in
+  // contact) 1.7x the other's force work, and halves by bead index left the
+  // other thread 4x the integration (the base's wall beads come first in the
+  // Morton order).
+  void split_forces(int T) {
+    const auto& small = pairs.small;
+    const std::size_t n = p.size(), m = small.pairs.size();
+    std::vector<double> cost(n + 1, 0.0);  // cost[i + 1]: beads 0..i
+    for (std::size_t i = 0; i < n; ++i) cost[i + 1] = p.inv_mass[i] == 0.0 ? 0.0 : kBeadWeight;
+    for (std::size_t k = 0; k < m; ++k) {
+      const auto& pr = small.pairs[k];
+      const Vec dx = x_built_[pr.i] - (x_built_[pr.j] + pairs.images.shift[pr.image]);
+      const double rsum = p.radius[pr.i] + p.radius[pr.j];
+      cost[pr.i + 1] += dx.squaredNorm() < rsum * rsum ? kContactWeight : 1.0;
+    }
+    for (std::size_t i = 0; i < n; ++i) cost[i + 1] += cost[i];
+    split_.own.assign(T + 1, 0);
+    split_.first.assign(T + 1, 0);
+    split_.own[T] = n, split_.first[T] = m;
+    for (int t = 1; t < T; ++t) {
+      const double target = cost[n] * t / T;
+      split_.own[t] = std::max<std::size_t>(split_.own[t - 1],
+                                            std::lower_bound(cost.begin(), cost.end(), target) - cost.begin());
+      split_.own[t] = std::min(split_.own[t], n);
+      split_.first[t] = std::lower_bound(small.pairs.begin(), small.pairs.end(), split_.own[t],
+                                         [](const auto& pr, std::size_t i) { return pr.i < i; }) -
+                        small.pairs.begin();
+    }
+    split_.builds = pairs.builds;
+  }
+  static constexpr double kContactWeight = 4.0;  // cost of a touching pair over a listed one
+  // Of integrating a moving bead. The 1-thread profile's share (7 % against
+  // 84 % for the pairs) gives 1.5, which left the thread without the base
+  // waiting (perf); 4 measured 1.15x faster on two threads than halves by
+  // pair count, 1.5 no faster (bench incline3d-thin, interleaved runs).
+  static constexpr double kBeadWeight = 4.0;
+
+  // The thread count of a step: one for small systems, where the threads
+  // would cost more than they save.
+  int step_threads() const { return threads > 1 && pairs.small.pairs.size() > 64 * std::size_t(threads) ? threads : 1; }
+  // First bead of thread t's range (t = T: the end), from split_ when it is
+  // current for T threads, else equal counts.
+  std::ptrdiff_t bead_begin(int t, int T) const {
+    if (T == 1) return t == 0 ? 0 : std::ptrdiff_t(p.size());
+    if (split_.builds == pairs.builds && split_.own.size() == std::size_t(T) + 1) return std::ptrdiff_t(split_.own[t]);
+    return std::ptrdiff_t(p.size() * std::size_t(t) / std::size_t(T));
+  }
+
   // Threads own contiguous ranges of beads, cut where the small block's pairs
-  // divide evenly; each evaluates the pairs whose i it owns. After the join,
+  // divide evenly by cost (split_forces); each evaluates the pairs whose i it owns. After the join,
   // spilled forces, the large block and the crossing impulses are applied in a
   // fixed order, so a run is reproducible for a given thread count.
   void compute_forces(bool correct_crossings = true) {
     const std::size_t n = p.size();
     auto& small = pairs.small;
     const std::size_t m_small = small.pairs.size();
-    const int T = threads > 1 && m_small > 64 * std::size_t(threads) ? threads : 1;
+    const int T = step_threads();
     if (workspaces_.size() < std::size_t(T)) workspaces_.resize(T);
     if (T == 1) {
       zero_forces(0, n);
       block_forces(small, correct_crossings, 0, m_small, n, workspaces_[0]);
     } else {
-      std::vector<std::size_t> own(T + 1), first(T + 1);
-      own[0] = 0, own[T] = n, first[0] = 0, first[T] = m_small;
-      for (int t = 1; t < T; ++t) {
-        own[t] = std::max<std::size_t>(own[t - 1], small.pairs[t * m_small / T].i);
-        first[t] = std::lower_bound(small.pairs.begin(), small.pairs.end(), own[t],
-                                    [](const auto& pr, std::size_t i) { return pr.i < i; }) -
-                   small.pairs.begin();
-      }
+      if (split_.builds != pairs.builds || split_.own.size() != std::size_t(T) + 1) split_forces(T);
+      const std::vector<std::size_t>& own = split_.own;
+      const std::vector<std::size_t>& first = split_.first;
       // One range per iteration: correct whatever number of threads the
       // runtime grants.
 #pragma omp parallel for num_threads(T) schedule(static, 1)
