@@ -286,7 +286,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(resumed_incline_equals_uninterrupted, T, Dims) {
 }
 
 // Two threads split the beads by the cost of their pairs at the last list
-// build (DemSystem::split_forces); a resumed run must split them the same way.
+// build (DemSystem::split_beads); a resumed run must split them the same way.
 BOOST_AUTO_TEST_CASE_TEMPLATE(resumed_incline_equals_uninterrupted_on_two_threads, T, Dims) {
   resumed_incline_equals_uninterrupted_on<T::value>(2);
 }

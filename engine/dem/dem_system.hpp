@@ -315,13 +315,14 @@ class DemSystem {
   };
   std::vector<Workspace> workspaces_;
 
-  // The force loop's split between threads (compute_forces): bead ranges
-  // own[t] and their first pairs first[t], made for `split_builds_`.
-  struct ForceSplit {
+  // The beads' split between threads (split_beads), for the force loop and
+  // the integration: bead ranges own[t] and their first pairs first[t], made
+  // at list build number `builds`.
+  struct BeadSplit {
     std::vector<std::size_t> own, first;
     std::size_t builds = std::size_t(-1);
   };
-  ForceSplit split_;
+  BeadSplit split_;
 
   static constexpr int normal_model_code() { return std::is_same_v<Normal, ConstantCollisionTime> ? 0 : 1; }
 
@@ -563,7 +564,7 @@ class DemSystem {
   // contact) 1.7x the other's force work, and halves by bead index left the
   // other thread 4x the integration (the base's wall beads come first in the
   // Morton order).
-  void split_forces(int T) {
+  void split_beads(int T) {
     const auto& small = pairs.small;
     const std::size_t n = p.size(), m = small.pairs.size();
     std::vector<double> cost(n + 1, 0.0);  // cost[i + 1]: beads 0..i
@@ -607,8 +608,8 @@ class DemSystem {
     return std::ptrdiff_t(p.size() * std::size_t(t) / std::size_t(T));
   }
 
-  // Threads own contiguous ranges of beads, cut where the small block's pairs
-  // divide evenly by cost (split_forces); each evaluates the pairs whose i it owns. After the join,
+  // Threads own contiguous ranges of beads of about equal cost (split_beads);
+  // each evaluates the pairs whose i it owns. After the join,
   // spilled forces, the large block and the crossing impulses are applied in a
   // fixed order, so a run is reproducible for a given thread count.
   void compute_forces(bool correct_crossings = true) {
@@ -621,7 +622,7 @@ class DemSystem {
       zero_forces(0, n);
       block_forces(small, correct_crossings, 0, m_small, n, workspaces_[0]);
     } else {
-      if (split_.builds != pairs.builds || split_.own.size() != std::size_t(T) + 1) split_forces(T);
+      if (split_.builds != pairs.builds || split_.own.size() != std::size_t(T) + 1) split_beads(T);
       const std::vector<std::size_t>& own = split_.own;
       const std::vector<std::size_t>& first = split_.first;
       // One range per iteration: correct whatever number of threads the
