@@ -36,6 +36,8 @@
 #include <utility>
 #include <vector>
 
+#include <omp.h>
+
 #include "contact/contact_law.hpp"
 #include "core/archive.hpp"
 #include "core/box.hpp"
@@ -125,73 +127,44 @@ class DemSystem {
     compute_forces(false);
   }
 
+  // One step. With several threads the whole step is one parallel region:
+  // each thread integrates its beads and computes the forces of its pairs;
+  // the list rebuild and the merging of forces between threads are done by
+  // one thread between barriers (a barrier costs a fifth of a fork and join
+  // here: 1.5 against 6.8 us; no change of the step's speed was measured).
+  // The sums of the threads are added in thread order.
   void step() {
-    const double h = 0.5 * dt;
-    bool need_rebuild = false;
-    const double max_disp2 = 0.25 * pairs.skin * pairs.skin;
-    constexpr int vz = Dim<D>::vertical;
-    double frozen = 0.0;
-    double wall_work = 0.0;  // moving walls only
-    [[maybe_unused]] double c0 = 1, s0 = 0, c1 = 1, s1 = 0;
-    if constexpr (Walls::moves) {
-      const double th0 = walls.angle(steps, dt), th1 = walls.angle(steps + 1, dt);
-      c0 = std::cos(th0), s0 = std::sin(th0), c1 = std::cos(th1), s1 = std::sin(th1);
-    }
-    // Each thread integrates the beads whose forces it computes (split_):
-    // they stay in its core's cache between the two.
     const int T = step_threads();
-#pragma omp parallel for num_threads(T) if (T > 1) schedule(static, 1) reduction(|| : need_rebuild) \
-    reduction(+ : frozen, wall_work)
-    for (int t = 0; t < T; ++t)
-    for (std::ptrdiff_t i = bead_begin(t, T); i < bead_begin(t + 1, T); ++i) {
-      const double im = p.inv_mass[i];
-      if (im == 0.0) {
-        if constexpr (Walls::moves) {  // solid-body rotation, set from the closed form
-          const Vec r1 = Walls::rotate(walls.ref[i], c1, s1);
-          const Vec dx = in_plane(r1 - Walls::rotate(walls.ref[i], c0, s0));
-          wall_work -= 0.5 * p.f[i].dot(dx);
-          if constexpr (Friction) wall_work -= 0.5 * dt * Walls::ang_dot(p.torque[i], p.w[i]);
-          place_wall_bead(i, r1);
-          if ((p.x[i] - x_built_[i]).squaredNorm() > max_disp2) need_rebuild = true;
-        }
-        vp_[i] = p.v[i];  // static walls: at rest
-        continue;
+    if (sums_.size() < std::size_t(T)) sums_.resize(T);
+    const Rotation rot = rotation();
+#pragma omp parallel num_threads(T) if (T > 1)
+    {
+      const int t = T > 1 ? omp_get_thread_num() : 0;
+      ThreadSums& mine = sums_[t];
+      mine = {};
+      kick_drift(t, T, rot, mine);
+#pragma omp barrier
+#pragma omp single
+      {
+        bool need_rebuild = false;
+        double frozen = 0.0;
+        for (int k = 0; k < T; ++k) need_rebuild = need_rebuild || sums_[k].need_rebuild, frozen += sums_[k].frozen;
+        dissipated_.frozen += frozen;
+        if (need_rebuild) rebuild();
+        prepare_forces(T);
       }
-      const Vec a = p.f[i] * im + gravity;
-      p.v[i] += h * a;
-      p.x[i] += dt * p.v[i];
-      vp_[i] = p.v[i] + h * a;
-      if constexpr (Friction) {
-        const AngVec alpha = p.torque[i] * p.inv_inertia[i];
-        p.w[i] += h * alpha;
-      }
-      if (sticky_plane && p.type[i] == BeadType::flowing && p.x[i][vz] <= p.radius[i]) {
-        frozen += bead_kinetic_energy(i);
-        p.freeze(i);
-        vp_[i].setZero();
-        need_rebuild = true;  // wall-wall pairs must leave the list
-      }
-      if ((p.x[i] - x_built_[i]).squaredNorm() > max_disp2) need_rebuild = true;
+      thread_forces(t, T, true);
+#pragma omp barrier
+#pragma omp single
+      finish_forces(T, true);
+      kick(t, T, rot, mine);
     }
-    dissipated_.frozen += frozen;
-    if (need_rebuild) rebuild();
-    compute_forces();
-#pragma omp parallel for num_threads(T) if (T > 1) schedule(static, 1) reduction(+ : wall_work)
-    for (int t = 0; t < T; ++t)
-    for (std::ptrdiff_t i = bead_begin(t, T); i < bead_begin(t + 1, T); ++i) {
-      const double im = p.inv_mass[i];
-      if (im == 0.0) {
-        if constexpr (Walls::moves) {
-          const Vec dx = in_plane(Walls::rotate(walls.ref[i], c1, s1) - Walls::rotate(walls.ref[i], c0, s0));
-          wall_work -= 0.5 * p.f[i].dot(dx);
-          if constexpr (Friction) wall_work -= 0.5 * dt * Walls::ang_dot(p.torque[i], p.w[i]);
-        }
-        continue;
-      }
-      p.v[i] += h * (p.f[i] * im + gravity);
-      if constexpr (Friction) p.w[i] += h * (p.torque[i] * p.inv_inertia[i]);
+    if constexpr (Walls::moves) {
+      double wall_work = 0.0;
+      for (int k = 0; k < T; ++k) wall_work += sums_[k].wall_work;
+      for (int k = 0; k < T; ++k) wall_work += sums_[k].wall_work_kick;
+      walls.work += wall_work;
     }
-    if constexpr (Walls::moves) walls.work += wall_work;
     ++steps;
     time += dt;
   }
@@ -425,6 +398,92 @@ class DemSystem {
     ++reorders;
   }
 
+  // What a thread adds up over its beads in a step, summed over the threads
+  // in thread order so that a run is reproducible for a given thread count.
+  struct ThreadSums {
+    bool need_rebuild = false;
+    double frozen = 0.0;     // kinetic energy of beads frozen on the sticky plane
+    double wall_work = 0.0;       // moving walls: work on the beads in the first half
+    double wall_work_kick = 0.0;  // and in the second
+  };
+  std::vector<ThreadSums> sums_;
+
+  // The wall rotation's cosines and sines at the start and end of the step
+  // (moving walls only).
+  struct Rotation {
+    double c0 = 1, s0 = 0, c1 = 1, s1 = 0;
+  };
+  Rotation rotation() const {
+    Rotation r;
+    if constexpr (Walls::moves) {
+      const double th0 = walls.angle(steps, dt), th1 = walls.angle(steps + 1, dt);
+      r = {std::cos(th0), std::sin(th0), std::cos(th1), std::sin(th1)};
+    }
+    return r;
+  }
+
+  // A thread integrates the beads whose forces it computes (split_): they
+  // stay in its core's cache between the two. (Integration ranges of equal
+  // moving-bead counts, each region balanced on its own, measured 15 %
+  // slower on two threads.)
+  //
+  // First half of the step for thread t's beads: half kick and drift, the
+  // wall beads moved to their new angle, beads touching the sticky plane
+  // frozen, and whether a bead has moved far enough to need a rebuild.
+  void kick_drift(int t, int T, const Rotation& rot, ThreadSums& sums) {
+    const double h = 0.5 * dt;
+    const double max_disp2 = 0.25 * pairs.skin * pairs.skin;
+    constexpr int vz = Dim<D>::vertical;
+    for (std::ptrdiff_t i = bead_begin(t, T), end = bead_begin(t + 1, T); i < end; ++i) {
+      const double im = p.inv_mass[i];
+      if (im == 0.0) {
+        if constexpr (Walls::moves) {  // solid-body rotation, set from the closed form
+          const Vec r1 = Walls::rotate(walls.ref[i], rot.c1, rot.s1);
+          const Vec dx = in_plane(r1 - Walls::rotate(walls.ref[i], rot.c0, rot.s0));
+          sums.wall_work -= 0.5 * p.f[i].dot(dx);
+          if constexpr (Friction) sums.wall_work -= 0.5 * dt * Walls::ang_dot(p.torque[i], p.w[i]);
+          place_wall_bead(i, r1);
+          if ((p.x[i] - x_built_[i]).squaredNorm() > max_disp2) sums.need_rebuild = true;
+        }
+        vp_[i] = p.v[i];  // static walls: at rest
+        continue;
+      }
+      const Vec a = p.f[i] * im + gravity;
+      p.v[i] += h * a;
+      p.x[i] += dt * p.v[i];
+      vp_[i] = p.v[i] + h * a;
+      if constexpr (Friction) {
+        const AngVec alpha = p.torque[i] * p.inv_inertia[i];
+        p.w[i] += h * alpha;
+      }
+      if (sticky_plane && p.type[i] == BeadType::flowing && p.x[i][vz] <= p.radius[i]) {
+        sums.frozen += bead_kinetic_energy(i);
+        p.freeze(i);
+        vp_[i].setZero();
+        sums.need_rebuild = true;  // wall-wall pairs must leave the list
+      }
+      if ((p.x[i] - x_built_[i]).squaredNorm() > max_disp2) sums.need_rebuild = true;
+    }
+  }
+
+  // Second half kick for thread t's beads, with the new forces.
+  void kick(int t, int T, const Rotation& rot, ThreadSums& sums) {
+    const double h = 0.5 * dt;
+    for (std::ptrdiff_t i = bead_begin(t, T), end = bead_begin(t + 1, T); i < end; ++i) {
+      const double im = p.inv_mass[i];
+      if (im == 0.0) {
+        if constexpr (Walls::moves) {
+          const Vec dx = in_plane(Walls::rotate(walls.ref[i], rot.c1, rot.s1) - Walls::rotate(walls.ref[i], rot.c0, rot.s0));
+          sums.wall_work_kick -= 0.5 * p.f[i].dot(dx);
+          if constexpr (Friction) sums.wall_work_kick -= 0.5 * dt * Walls::ang_dot(p.torque[i], p.w[i]);
+        }
+        continue;
+      }
+      p.v[i] += h * (p.f[i] * im + gravity);
+      if constexpr (Friction) p.w[i] += h * (p.torque[i] * p.inv_inertia[i]);
+    }
+  }
+
   // Pairs [m_begin, m_end) of a block. They are sorted by i: bead i's data is
   // loaded once per run of its pairs and its force accumulated in registers.
   // Forces on beads at or above own_end belong to another thread: they go to
@@ -609,30 +668,39 @@ class DemSystem {
   }
 
   // Threads own contiguous ranges of beads of about equal cost (split_beads);
-  // each evaluates the pairs whose i it owns. After the join,
-  // spilled forces, the large block and the crossing impulses are applied in a
-  // fixed order, so a run is reproducible for a given thread count.
+  // each evaluates the pairs whose i it owns. After the join, spilled
+  // forces, the large block and the crossing impulses are applied in a fixed
+  // order, so a run is reproducible for a given thread count.
   void compute_forces(bool correct_crossings = true) {
-    const std::size_t n = p.size();
-    auto& small = pairs.small;
-    const std::size_t m_small = small.pairs.size();
     const int T = step_threads();
+    prepare_forces(T);
+#pragma omp parallel num_threads(T) if (T > 1)
+    thread_forces(T > 1 ? omp_get_thread_num() : 0, T, correct_crossings);
+    finish_forces(T, correct_crossings);
+  }
+
+  void prepare_forces(int T) {
     if (workspaces_.size() < std::size_t(T)) workspaces_.resize(T);
+    if (T > 1 && (split_.builds != pairs.builds || split_.own.size() != std::size_t(T) + 1)) split_beads(T);
+  }
+
+  // Thread t's part of the force evaluation: its beads' forces zeroed, then
+  // the pairs of the small block that its beads lead.
+  void thread_forces(int t, int T, bool correct_crossings) {
+    auto& small = pairs.small;
     if (T == 1) {
-      zero_forces(0, n);
-      block_forces(small, correct_crossings, 0, m_small, n, workspaces_[0]);
-    } else {
-      if (split_.builds != pairs.builds || split_.own.size() != std::size_t(T) + 1) split_beads(T);
-      const std::vector<std::size_t>& own = split_.own;
-      const std::vector<std::size_t>& first = split_.first;
-      // One range per iteration: correct whatever number of threads the
-      // runtime grants.
-#pragma omp parallel for num_threads(T) schedule(static, 1)
-      for (int t = 0; t < T; ++t) {
-        zero_forces(own[t], own[t + 1]);
-        block_forces(small, correct_crossings, first[t], first[t + 1], own[t + 1], workspaces_[t]);
-      }
+      zero_forces(0, p.size());
+      block_forces(small, correct_crossings, 0, small.pairs.size(), p.size(), workspaces_[0]);
+      return;
     }
+    zero_forces(split_.own[t], split_.own[t + 1]);
+    block_forces(small, correct_crossings, split_.first[t], split_.first[t + 1], split_.own[t + 1], workspaces_[t]);
+  }
+
+  // After every thread's part: the spilled forces, the large block, the
+  // crossing corrections (after the loop, so that every pair saw the same
+  // half-step velocities) and the energy accounts.
+  void finish_forces(int T, bool correct_crossings) {
     for (int t = 0; t < T; ++t) {
       for (const auto& sp : workspaces_[t].spill) {
         p.f[sp.j] += sp.f;
@@ -640,9 +708,7 @@ class DemSystem {
       }
       workspaces_[t].spill.clear();
     }
-    block_forces(pairs.large, correct_crossings, 0, pairs.large.pairs.size(), n, workspaces_[0]);
-    // Crossing corrections are applied after the loop so that every pair saw
-    // the same half-step velocities.
+    block_forces(pairs.large, correct_crossings, 0, pairs.large.pairs.size(), p.size(), workspaces_[0]);
     for (int t = 0; t < T; ++t) {
       Workspace& ws = workspaces_[t];
       for (const auto& [i, dv] : ws.impulses) p.v[i] += dv;
