@@ -297,6 +297,20 @@ BOOST_AUTO_TEST_CASE(tracer_must_fit_the_periodic_extents) {
   BOOST_TEST(parse("[scene]\nsize_ratio = 50\n[tracers]\ncount = 0\n").tracers.count == 0);  // no tracer, no rule
 }
 
+BOOST_AUTO_TEST_CASE(hybrid_drum_needs_three_wide_beads_along_its_axis) {
+  const std::string drum = "[scene]\ntype = \"tumbler\"\ndimension = 3\n[tracers]\ncount = 0\n[tumbler]\nfill = \"hybrid\"\n";
+  auto e = expect_input_error([&] { parse(drum + "axial_length = 3\n"); });
+  BOOST_TEST(e.key == "tumbler.axial_length");
+  BOOST_TEST(has(e, "3 d (3 wall rings) is too short"));
+  BOOST_TEST(has(e, "allowed [4, 1000]"));
+  BOOST_TEST(parse(drum + "axial_length = 4\n").tumbler.axial_length == 4);
+  // Wider beads need more rings: 3 x 1.4 d.
+  e = expect_input_error([&] { parse(drum + "axial_length = 4\n[beads]\npolydispersity = 0.4\n"); });
+  BOOST_TEST(has(e, "allowed [5, 1000]"));
+  const std::string dem_drum = "[scene]\ntype = \"tumbler\"\ndimension = 3\n[tracers]\ncount = 0\n[tumbler]\n";
+  BOOST_TEST(parse(dem_drum + "axial_length = 3\n").tumbler.axial_length == 3);  // the DEM fill has no such limit
+}
+
 BOOST_AUTO_TEST_CASE(tracer_diameter_sets_the_bead_diameter_through_the_size_ratio) {
   const std::string tumbler = "[scene]\ntype = \"tumbler\"\ndimension = 2\nsize_ratio = 4\n[tracers]\ndiameter = 0.003\n";
   BOOST_TEST(parse(tumbler).beads.diameter == 0.00075);

@@ -18,6 +18,7 @@
 #include "io/input_error.hpp"
 #include "io/scene_schema.hpp"
 #include "scene/model_factory.hpp"
+#include "scene/planned_size.hpp"
 
 namespace granseg {
 namespace {
@@ -266,6 +267,16 @@ void check_tumbler(const SceneDescription& s, const Origins& origins) {
                      fmt::format("{} m is too large for tumbler.inner_diameter = {} m; allowed (0, {}] "
                                  "(a quarter of the drum diameter)",
                                  d, t.inner_diameter, 0.25 * t.inner_diameter));
+  // The hybrid fill's event-driven stage needs the periodic length to hold
+  // 3 cells as wide as its largest bead (the tracers come after it).
+  const int rings = planned_tumbler_rings(s);
+  const double widest = 1.0 + s.beads.polydispersity;  // in d
+  if (s.dimension == 3 && t.fill == TumblerFill::hybrid && rings < 3.0 * widest * (1 + 1e-9))
+    throw InputError(origins.of("tumbler.axial_length"), "tumbler.axial_length",
+                     fmt::format("{} d ({} wall rings) is too short for tumbler.fill = \"hybrid\": its "
+                                 "event-driven stage needs the periodic length to span 3 of the widest beads "
+                                 "({:.6g} d); allowed [{}, 1000], or tumbler.fill = \"dem\"",
+                                 t.axial_length, rings, widest, std::ceil(3.0 * widest * (1 + 1e-9))));
   const bool has_tracers = s.tracers.count > 0 || s.tracers.volume_fraction > 0;
   if (!has_tracers) return;
   const double rt = 0.5 * s.tracers.size_ratio * d;
