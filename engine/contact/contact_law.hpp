@@ -59,24 +59,35 @@ struct ConstantStiffness {
 // normal relative velocity vn (negative on approach).
 inline double normal_force(const SpringDashpot& sd, double delta, double vn) { return sd.k * delta - sd.c * vn; }
 
-// Updates the tangential displacement zeta by one step and returns F_t on bead i.
+// The first part of a tangential update: the stored displacement zeta is
+// rotated into the current tangent plane, keeping its length, as
+// zeta' = (zeta - zn n) * scale with zn = zeta.n. The normal turns by ~1e-3
+// rad per step at most, so q = zn^2/|zeta|^2 < 1e-6 and the rescaling
+// sqrt(1/(1-q)) is expanded to second order (error below 1e-18). Split from
+// the rest so that a batch of contacts can do its divisions together.
+struct TangentRotation {
+  double zn = 0.0;
+  double scale = 1.0;
+};
+template <int D>
+inline TangentRotation tangent_rotation(const typename Dim<D>::Vec& zeta, const typename Dim<D>::Vec& n) {
+  const double len2 = zeta.squaredNorm();
+  if (!(len2 > 0.0)) return {};
+  const double zn = zeta.dot(n);
+  const double q = zn * zn / len2;
+  return {zn, 1.0 + q * (0.5 + 0.375 * q)};
+}
+
+// Updates the tangential displacement zeta by one step, its rotation into
+// the tangent plane given, and returns F_t on bead i.
 // vt: tangential relative velocity at the contact point, n: unit normal.
 // Adds to `dissipated` the energy the Coulomb cap takes from the spring this
 // step (dem/energy.hpp): zero while sticking.
 template <int D>
-inline typename Dim<D>::Vec tangential_force(typename Dim<D>::Vec& zeta, const typename Dim<D>::Vec& vt,
-                                             const typename Dim<D>::Vec& n, double ks, double coulomb_limit,
-                                             double dt, double& dissipated) {
-  // Rotate the stored displacement into the current tangent plane, keeping
-  // its length: remove the normal part zn and rescale by sqrt(1/(1-q)),
-  // q = zn^2/|zeta|^2, expanded to second order (the normal turns by ~1e-3
-  // rad per step at most, so q < 1e-6 and the error is below 1e-18).
-  const double len2 = zeta.squaredNorm();
-  if (len2 > 0.0) {
-    const double zn = zeta.dot(n);
-    const double q = zn * zn / len2;
-    zeta = (zeta - zn * n) * (1.0 + q * (0.5 + 0.375 * q));
-  }
+inline typename Dim<D>::Vec tangential_force(typename Dim<D>::Vec& zeta, const TangentRotation& rot,
+                                             const typename Dim<D>::Vec& vt, const typename Dim<D>::Vec& n,
+                                             double ks, double coulomb_limit, double dt, double& dissipated) {
+  zeta = (zeta - rot.zn * n) * rot.scale;  // unchanged when zeta is zero
   const typename Dim<D>::Vec zeta_old = zeta;
   zeta += vt * dt;
   typename Dim<D>::Vec ft = -ks * zeta;
@@ -88,6 +99,14 @@ inline typename Dim<D>::Vec tangential_force(typename Dim<D>::Vec& zeta, const t
     dissipated += 0.5 * ks * (zeta_old + zeta).dot(trial - zeta);
   }
   return ft;
+}
+
+// Both parts at once.
+template <int D>
+inline typename Dim<D>::Vec tangential_force(typename Dim<D>::Vec& zeta, const typename Dim<D>::Vec& vt,
+                                             const typename Dim<D>::Vec& n, double ks, double coulomb_limit,
+                                             double dt, double& dissipated) {
+  return tangential_force<D>(zeta, tangent_rotation<D>(zeta, n), vt, n, ks, coulomb_limit, dt, dissipated);
 }
 
 }  // namespace granseg

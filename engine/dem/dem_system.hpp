@@ -488,6 +488,14 @@ class DemSystem {
   // loaded once per run of its pairs and its force accumulated in registers.
   // Forces on beads at or above own_end belong to another thread: they go to
   // ws.spill and are added after the threads join.
+  //
+  // In batches of up to kBatch pairs that touch or touched at the last step
+  // (about half of a dense bed's listed pairs are only within the skin),
+  // three passes: the distance test, the square roots and divisions of the
+  // whole batch (independent of each other, so they overlap in the pipeline
+  // instead of each contact waiting for its own), then the contact law.
+  // One contact's work is longer than the processor's reorder window, so
+  // without the batch a contact's divisions wait on each other.
   template <class Block>
   void block_forces(Block& block, bool correct_crossings, std::size_t m_begin, std::size_t m_end,
                     std::size_t own_end, Workspace& ws) {
@@ -495,59 +503,89 @@ class DemSystem {
     const double h = 0.5 * dt;
     const double mu = friction;
     const double ratio = stiffness_ratio;
-    const std::size_t count = m_end;
     double damping = 0.0;                     // energy dissipated this step (dem/energy.hpp)
     [[maybe_unused]] double sliding = 0.0;
-    for (std::size_t m = m_begin; m < count;) {
-      const std::uint32_t i = block.pairs[m].i;
-      // p.v is not written in this loop (impulses are deferred), so i's
-      // velocities can be held for the whole run.
-      const Vec xi = p.x[i], vpi = vp_[i];
-      const double ri = p.radius[i], imi = p.inv_mass[i];
-      [[maybe_unused]] const Vec vhi = p.v[i];
-      [[maybe_unused]] const AngVec wri = ri * p.w[i];
-      Vec fi = Vec::Zero();
-      AngVec ti = Dim<D>::ang_zero();
-      for (; m < count && block.pairs[m].i == i; ++m) {
+    // The batch: pair index, separation, r2, sum of radii; then unit normal,
+    // distance, effective mass and the tangent rotation.
+    std::uint32_t bm[kBatch];
+    Vec bdx[kBatch];
+    double br2[kBatch], brsum[kBatch], br[kBatch], bmeff[kBatch];
+    [[maybe_unused]] TangentRotation brot[kBatch];
+    // The run of pairs of bead i in progress (it may span batches).
+    std::uint32_t i = std::uint32_t(-1);
+    Vec xi = Vec::Zero(), vpi = Vec::Zero(), fi = Vec::Zero();
+    double ri = 0.0, imi = 0.0;
+    [[maybe_unused]] Vec vhi = Vec::Zero();
+    [[maybe_unused]] AngVec wri = Dim<D>::ang_zero();
+    AngVec ti = Dim<D>::ang_zero();
+    const auto flush = [&] {
+      if (i == std::uint32_t(-1)) return;
+      p.f[i] += fi;
+      if constexpr (Friction) p.torque[i] += ti;
+    };
+    for (std::size_t m = m_begin; m < m_end;) {
+      std::size_t count = 0;
+      for (; m < m_end && count < kBatch; ++m) {
         const auto pr = block.pairs[m];
-        State& st = block.state[m];
-        const std::uint32_t j = pr.j;
-        const Vec dx = xi - (p.x[j] + shift[pr.image]);
+        const Vec dx = p.x[pr.i] - (p.x[pr.j] + shift[pr.image]);
         const double r2 = dx.squaredNorm();
-        const double rsum = ri + p.radius[j];
-        if (r2 >= rsum * rsum) {
-          if (st.overlap > 0.0) {  // contact ended during this step
-            if (correct_crossings) {
-              const double imj = p.inv_mass[j];
-              const double r = std::sqrt(r2);
-              const Vec n = dx * (1.0 / r);
-              const double s = st.overlap / (st.overlap - (rsum - r));  // fraction of step still in contact
-              const SpringDashpot sd = normal(1.0 / (imi + imj));
-              const double fc = -sd.c * (vpi - vp_[j]).dot(n);  // force at the crossing (spring is zero)
-              const double J = s * h * (st.fn + fc) - h * st.fn;     // impulse correction
-              ws.impulses.push_back({i, (J * imi) * n});
-              ws.impulses.push_back({j, (-J * imj) * n});
-              if constexpr (Walls::moves) ws.wall_work += impulse_work(J, n, imi, imj, vpi, vp_[j]);
-              damping -= 0.5 * (st.fn - sd.k * st.overlap + fc) * st.overlap;
-              if constexpr (Friction) {
-                // With no normal force the Coulomb cap is zero: the spring
-                // goes to zero like a sliding one, and the bodies keep the
-                // work the tangential force did in the first half of the step.
-                const Vec vh = vhi - p.v[j];
-                const Vec vt = vh - vh.dot(n) * n - Dim<D>::cross(wri + p.radius[j] * p.w[j], n);
-                const Vec zeta_old = st.zeta - st.zeta.dot(n) * n;
-                sliding += 0.5 * ratio * sd.k * zeta_old.dot(zeta_old + vt * dt);
-              }
+        const double rsum = p.radius[pr.i] + p.radius[pr.j];
+        bm[count] = static_cast<std::uint32_t>(m);
+        bdx[count] = dx;
+        br2[count] = r2;
+        brsum[count] = rsum;
+        count += (r2 < rsum * rsum) | (block.state[m].overlap > 0.0);
+      }
+      for (std::size_t k = 0; k < count; ++k) {
+        const auto pr = block.pairs[bm[k]];
+        br[k] = std::sqrt(br2[k]);
+        bdx[k] = bdx[k] * (1.0 / br[k]);  // now the unit normal
+        bmeff[k] = 1.0 / (p.inv_mass[pr.i] + p.inv_mass[pr.j]);
+        if constexpr (Friction) brot[k] = tangent_rotation<D>(block.state[bm[k]].zeta, bdx[k]);
+      }
+      for (std::size_t k = 0; k < count; ++k) {
+        const std::size_t m_k = bm[k];
+        const auto pr = block.pairs[m_k];
+        State& st = block.state[m_k];
+        if (pr.i != i) {
+          flush();
+          // p.v is not written in this loop (impulses are deferred), so i's
+          // velocities can be held for the whole run.
+          i = pr.i;
+          xi = p.x[i], vpi = vp_[i];
+          ri = p.radius[i], imi = p.inv_mass[i];
+          if constexpr (Friction) vhi = p.v[i], wri = ri * p.w[i];
+          fi = Vec::Zero();
+          ti = Dim<D>::ang_zero();
+        }
+        const std::uint32_t j = pr.j;
+        const Vec& n = bdx[k];
+        const double r = br[k], rsum = brsum[k];
+        const double imj = p.inv_mass[j];
+        const SpringDashpot sd = normal(bmeff[k]);
+        if (br2[k] >= rsum * rsum) {  // contact ended during this step
+          if (correct_crossings) {
+            const double s = st.overlap / (st.overlap - (rsum - r));  // fraction of step still in contact
+            const double fc = -sd.c * (vpi - vp_[j]).dot(n);  // force at the crossing (spring is zero)
+            const double J = s * h * (st.fn + fc) - h * st.fn;     // impulse correction
+            ws.impulses.push_back({i, (J * imi) * n});
+            ws.impulses.push_back({j, (-J * imj) * n});
+            if constexpr (Walls::moves) ws.wall_work += impulse_work(J, n, imi, imj, vpi, vp_[j]);
+            damping -= 0.5 * (st.fn - sd.k * st.overlap + fc) * st.overlap;
+            if constexpr (Friction) {
+              // With no normal force the Coulomb cap is zero: the spring
+              // goes to zero like a sliding one, and the bodies keep the
+              // work the tangential force did in the first half of the step.
+              const Vec vh = vhi - p.v[j];
+              const Vec vt = vh - vh.dot(n) * n - Dim<D>::cross(wri + p.radius[j] * p.w[j], n);
+              const Vec zeta_old = st.zeta - st.zeta.dot(n) * n;
+              sliding += 0.5 * ratio * sd.k * zeta_old.dot(zeta_old + vt * dt);
             }
-            st = State{};
           }
+          st = State{};
           continue;
         }
-        const double imj = p.inv_mass[j];
-        const double r = std::sqrt(r2);
-        const Vec n = dx * (1.0 / r);
         const double delta = rsum - r;
-        const SpringDashpot sd = normal(1.0 / (imi + imj));
         const Vec vrel = vpi - vp_[j];
         const double vn = vrel.dot(n);
         const double fn = normal_force(sd, delta, vn);
@@ -575,7 +613,7 @@ class DemSystem {
           const Vec vh = vhi - p.v[j];
           const AngVec wsum = wri + p.radius[j] * p.w[j];
           const Vec vt = vh - vh.dot(n) * n - Dim<D>::cross(wsum, n);
-          const Vec ft = tangential_force<D>(st.zeta, vt, n, ratio * sd.k, mu * std::abs(fn), dt, sliding);
+          const Vec ft = tangential_force<D>(st.zeta, brot[k], vt, n, ratio * sd.k, mu * std::abs(fn), dt, sliding);
           force += ft;
           const AngVec tq = -Dim<D>::cross(n, ft);
           ti += ri * tq;
@@ -589,12 +627,12 @@ class DemSystem {
           ws.spill.push_back({j, -force, tj});
         }
       }
-      p.f[i] += fi;
-      if constexpr (Friction) p.torque[i] += ti;
     }
+    flush();
     ws.normal_damping += damping;
     if constexpr (Friction) ws.friction += sliding;
   }
+  static constexpr std::size_t kBatch = 32;
 
   // Work of a wall bead through an impulse correction J n on i (-J n on j):
   // minus the impulse the wall bead receives, dotted with its velocity.
