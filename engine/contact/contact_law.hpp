@@ -101,12 +101,4 @@ inline typename Dim<D>::Vec tangential_force(typename Dim<D>::Vec& zeta, const T
   return ft;
 }
 
-// Both parts at once.
-template <int D>
-inline typename Dim<D>::Vec tangential_force(typename Dim<D>::Vec& zeta, const typename Dim<D>::Vec& vt,
-                                             const typename Dim<D>::Vec& n, double ks, double coulomb_limit,
-                                             double dt, double& dissipated) {
-  return tangential_force<D>(zeta, tangent_rotation<D>(zeta, n), vt, n, ks, coulomb_limit, dt, dissipated);
-}
-
 }  // namespace granseg
