@@ -10,6 +10,11 @@ target_link_libraries(granseg_compacity PRIVATE CGAL::CGAL)
 file(GLOB_RECURSE GRANSEG_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM GRANSEG_ENGINE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/analysis/compacity.cpp)
 add_library(granseg_engine STATIC ${GRANSEG_ENGINE_SOURCES})
+# The batched contact law is vectorised across contacts only if its selects
+# may evaluate both arms (no trap on a floating-point exception, no errno
+# from a square root); neither option changes a result.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/contact/contact_batch.cpp
+                            PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
 target_include_directories(granseg_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The build information (core/build_info.hpp), a library of its own so that a

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "contact/contact_law.hpp"
+#include "core/dim.hpp"
 #include "scene/description.hpp"
 
 namespace granseg {

@@ -1,0 +1,131 @@
+#include "contact/contact_batch.hpp"
+
+#include <cmath>
+#include <utility>
+
+namespace granseg {
+namespace {
+
+// f(0), ..., f(D-1), unrolled at compile time: a loop over the components
+// inside the loop over contacts would keep the compiler from vectorising it.
+template <int D, class F>
+[[gnu::always_inline]] inline void each_axis(F&& f) {
+  [&]<int... c>(std::integer_sequence<int, c...>) { (f(c), ...); }(std::make_integer_sequence<int, D>{});
+}
+
+// a . b over D components, summed in index order (as Eigen's dot).
+template <int D>
+[[gnu::always_inline]] inline double dot(const double* a, const double* b) {
+  double s = a[0] * b[0];
+  each_axis<D - 1>([&](int c) { s += a[c + 1] * b[c + 1]; });
+  return s;
+}
+
+// Every lane is a contact that goes on (contact_law.hpp gives the model):
+//   F_n = k_n delta - c v_n, with v_n from the predicted velocity;
+//   zeta, the tangential displacement, is first turned into the current
+//   tangent plane keeping its length, zeta' = (zeta - zn n) * scale with
+//   zn = zeta.n: the normal turns by ~1e-3 rad per step at most, so
+//   q = zn^2/|zeta|^2 < 1e-6 and the rescaling sqrt(1/(1-q)) is expanded to
+//   second order (error below 1e-18). zeta then integrates the half-step
+//   (midpoint) sliding velocity, like a position in Verlet: second order (the
+//   predicted velocity would make it backward Euler, first order: 4.5 % error
+//   on the tangential restitution at 50 steps a contact).
+//   F_t = -k_s zeta, capped at mu |F_n|; while sliding zeta is reset to the
+//   cap and the energy the cap takes from the spring is `sliding`.
+// The branches (no zeta yet, sliding) are selects, both arms computed, so
+// that the loop vectorises; a NaN in an arm not taken is harmless.
+template <int D, bool Friction>
+[[gnu::always_inline]] inline void evaluate(ContactBatch<D, Friction>& b, const ContactConstants& cc) {
+  // Copied out of cc: the stores into b could alias it otherwise.
+  const double ratio = cc.stiffness_ratio, mu = cc.friction, dt = cc.dt;
+  const double per_mass = cc.normal.per_mass ? 1.0 : 0.0;  // a double: a bool select does not vectorise
+  const double k_fixed = cc.normal.k_fixed, k_per_mass = cc.normal.k_per_mass, c_per_mass = cc.normal.c_per_mass;
+  const int count = static_cast<int>(b.count);
+  for (int k = 0; k < count; ++k) {
+    double n[D], vrel[D];
+    const double r = std::sqrt(b.r2[k]);
+    const double inv_r = 1.0 / r;
+    each_axis<D>([&](int c) { n[c] = b.n[c][k] * inv_r, vrel[c] = b.vrel[c][k]; });
+    const double m_eff = 1.0 / b.inv_mass_sum[k];
+    const double delta = b.rsum[k] - r;
+    const double kn = per_mass > 0.0 ? k_per_mass * m_eff : k_fixed;
+    const double cn = c_per_mass * m_eff;
+    const double ov0 = b.overlap0[k], fn0 = b.fn0[k];  // loaded unconditionally: no branch
+    each_axis<D>([&](int c) { b.n[c][k] = n[c]; });
+    b.delta[k] = delta, b.k[k] = kn, b.c[k] = cn;
+    const double vn = dot<D>(vrel, n);
+    const double fn = kn * delta - cn * vn;
+    const double fd = fn - kn * delta;  // the dashpot's part, -c vn
+    b.vn[k] = vn;
+    b.fn[k] = fn;
+    b.damping[k] = ov0 <= 0.0 ? fd * delta : 0.5 * (fn0 - kn * ov0 + fd) * (delta - ov0);
+    if constexpr (!Friction) {
+      each_axis<D>([&](int c) { b.force[c][k] = fn * n[c]; });
+      b.sliding[k] = 0.0;
+    } else {
+      double vh[D], z[D], vt[D], cr[D];
+      each_axis<D>([&](int c) { vh[c] = b.vh[c][k], z[c] = b.zeta[c][k]; });
+      // w x n, with w = r_i w_i + r_j w_j
+      if constexpr (D == 3) {
+        const double w0 = b.wsum[0][k], w1 = b.wsum[1][k], w2 = b.wsum[2][k];
+        cr[0] = w1 * n[2] - w2 * n[1];
+        cr[1] = w2 * n[0] - w0 * n[2];
+        cr[2] = w0 * n[1] - w1 * n[0];
+      } else {
+        const double w = b.wsum[0][k];
+        cr[0] = -w * n[1];
+        cr[1] = w * n[0];
+      }
+      const double vhn = dot<D>(vh, n);
+      each_axis<D>([&](int c) { vt[c] = vh[c] - vhn * n[c] - cr[c]; });
+      // zeta into the current tangent plane
+      const double len2 = dot<D>(z, z);
+      const bool has_zeta = len2 > 0.0;
+      const double zn0 = dot<D>(z, n);
+      const double q = zn0 * zn0 / len2;  // NaN without zeta: not selected
+      const double zn = has_zeta ? zn0 : 0.0;
+      const double scale = has_zeta ? 1.0 + q * (0.5 + 0.375 * q) : 1.0;
+      double zold[D], ft[D];
+      each_axis<D>([&](int c) {
+        zold[c] = (z[c] - zn * n[c]) * scale;
+        z[c] = zold[c] + vt[c] * dt;      });
+      const double ks = ratio * kn, limit = mu * std::abs(fn);
+      each_axis<D>([&](int c) { ft[c] = -ks * z[c]; });
+      const double ft2 = dot<D>(ft, ft);
+      const bool slide = ft2 > limit * limit;  // cap the force and the spring
+      const double cap = limit / std::sqrt(ft2), inv_ks = -1.0 / ks;
+      double zcap[D], sum[D], diff[D];
+      each_axis<D>([&](int c) {
+        ft[c] = slide ? ft[c] * cap : ft[c];
+        zcap[c] = ft[c] * inv_ks;
+        sum[c] = zold[c] + zcap[c];
+        diff[c] = z[c] - zcap[c];      });
+      const double dissipated = 0.5 * ks * dot<D>(sum, diff);
+      b.sliding[k] = slide ? dissipated : 0.0;
+      each_axis<D>([&](int c) {
+        b.zeta[c][k] = slide ? zcap[c] : z[c];
+        b.force[c][k] = fn * n[c] + ft[c];
+        b.vt[c][k] = vt[c];      });
+      if constexpr (D == 3) {  // -n x F_t
+        b.torque[0][k] = -(n[1] * ft[2] - n[2] * ft[1]);
+        b.torque[1][k] = -(n[2] * ft[0] - n[0] * ft[2]);
+        b.torque[2][k] = -(n[0] * ft[1] - n[1] * ft[0]);
+      } else {
+        b.torque[0][k] = -(n[0] * ft[1] - n[1] * ft[0]);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+// The AVX2 clone adds no FMA (it is a separate target), so both clones round
+// alike and a run does not depend on the processor it ran on.
+#define GRANSEG_CLONES [[gnu::target_clones("avx2", "default")]]
+GRANSEG_CLONES void evaluate_contacts(ContactBatch<2, false>& b, const ContactConstants& cc) { evaluate(b, cc); }
+GRANSEG_CLONES void evaluate_contacts(ContactBatch<2, true>& b, const ContactConstants& cc) { evaluate(b, cc); }
+GRANSEG_CLONES void evaluate_contacts(ContactBatch<3, false>& b, const ContactConstants& cc) { evaluate(b, cc); }
+GRANSEG_CLONES void evaluate_contacts(ContactBatch<3, true>& b, const ContactConstants& cc) { evaluate(b, cc); }
+
+}  // namespace granseg

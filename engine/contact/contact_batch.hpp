@@ -1,0 +1,67 @@
+// The contact law over a batch of contacts at once, in structure-of-arrays
+// form: the DEM force loop gathers up to `capacity` contacts' geometry, state
+// and velocities into a ContactBatch, evaluate_contacts computes every
+// contact's forces and new state with no indirect access (a loop the
+// compiler vectorises across contacts), and the loop scatters the results.
+//
+// The arithmetic is contact_law.hpp's, expression for expression (same
+// operations in the same order, no fused multiply-add), so the results are
+// bitwise those of the one-contact kernels. Every lane is evaluated as a
+// contact that goes on; the force loop handles the contacts that begin or
+// end in the step (their impulse corrections and energy terms) when it
+// scatters.
+//
+// evaluate_contacts is compiled twice, for x86-64 and for AVX2 (four
+// doubles a vector), and the processor picks at run time: the binary stays
+// portable.
+#pragma once
+
+#include <cstddef>
+
+#include "contact/contact_law.hpp"
+
+namespace granseg {
+
+template <int D, bool Friction>
+struct ContactBatch {
+  static constexpr std::size_t capacity = 32;
+  static constexpr int A = D == 3 ? 3 : 1;  // components of an angular vector
+  std::size_t count = 0;
+  // In: the separation x_i - x_j (its periodic image) and its square, the
+  // sum of the radii and of the inverse masses, the predicted relative
+  // velocity (for the dashpot) and last step's overlap and normal force.
+  double n[D][capacity];  // the separation in, the unit normal (from j to i) out
+  double r2[capacity], rsum[capacity], inv_mass_sum[capacity];
+  double vrel[D][capacity];
+  double overlap0[capacity], fn0[capacity];
+  // In (friction): the half-step relative velocity, r_i w_i + r_j w_j, and
+  // the stored tangential displacement, replaced by its update.
+  double vh[Friction ? D : 1][capacity];
+  double wsum[Friction ? A : 1][capacity];
+  double zeta[Friction ? D : 1][capacity];
+  // Out: the overlap rsum - r (negative once apart), the spring and dashpot
+  // constants, normal velocity, normal force, total force on i, -n x F_t (the
+  // torque on i over r_i, on j over r_j), the tangential relative velocity,
+  // and this step's energy terms: the dashpot's (as for a contact that goes
+  // on, or one that begins if overlap0 <= 0) and the Coulomb cap's.
+  double delta[capacity], k[capacity], c[capacity];
+  double vn[capacity], fn[capacity];
+  double force[D][capacity];
+  double torque[Friction ? A : 1][capacity];
+  double vt[Friction ? D : 1][capacity];
+  double damping[capacity], sliding[capacity];
+};
+
+struct ContactConstants {
+  LinearNormal normal;
+  double stiffness_ratio;  // k_s / k_n
+  double friction;         // mu
+  double dt;
+};
+
+void evaluate_contacts(ContactBatch<2, false>& b, const ContactConstants& cc);
+void evaluate_contacts(ContactBatch<2, true>& b, const ContactConstants& cc);
+void evaluate_contacts(ContactBatch<3, false>& b, const ContactConstants& cc);
+void evaluate_contacts(ContactBatch<3, true>& b, const ContactConstants& cc);
+
+}  // namespace granseg
