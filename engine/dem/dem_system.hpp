@@ -129,11 +129,13 @@ class DemSystem {
   }
 
   // One step. With several threads the whole step is one parallel region:
-  // each thread integrates its beads and computes the forces of its pairs;
-  // the list rebuild and the merging of forces between threads are done by
-  // one thread between barriers (a barrier costs a fifth of a fork and join
-  // here: 1.5 against 6.8 us; no change of the step's speed was measured).
-  // The sums of the threads are added in thread order.
+  // each thread integrates its beads and computes the forces of its pairs,
+  // with two barriers: after the first half kick and drift (every position
+  // is needed by the forces) and after the forces (forces another thread
+  // computed for its beads are added before its second half kick). The list
+  // rebuild, and the large beads' pairs when there are any, are done by one
+  // thread behind a barrier of their own. The sums of the threads are added
+  // in thread order, so a run is reproducible for a given thread count.
   void step() {
     const int T = step_threads();
     if (sums_.size() < std::size_t(T)) sums_.resize(T);
@@ -143,21 +145,29 @@ class DemSystem {
       const int t = T > 1 ? omp_get_thread_num() : 0;
       ThreadSums& mine = sums_[t];
       mine = {};
+      // Read before the barrier, as the single below changes it: every
+      // thread must take the same branch.
+      const bool prepared = forces_prepared(T);
       kick_drift(t, T, rot, mine);
 #pragma omp barrier
+      bool need_rebuild = false;
+      for (int k = 0; k < T; ++k) need_rebuild = need_rebuild || sums_[k].need_rebuild;
+      if (need_rebuild || !prepared) {
 #pragma omp single
-      {
-        bool need_rebuild = false;
-        double frozen = 0.0;
-        for (int k = 0; k < T; ++k) need_rebuild = need_rebuild || sums_[k].need_rebuild, frozen += sums_[k].frozen;
-        dissipated_.frozen += frozen;
-        if (need_rebuild) rebuild();
-        prepare_forces(T);
+        {
+          for (int k = 0; k < T; ++k) dissipated_.frozen += sums_[k].frozen;  // beads freeze only with a rebuild
+          if (need_rebuild) rebuild();
+          prepare_forces(T);
+        }
       }
       thread_forces(t, T, true);
 #pragma omp barrier
+      if (pairs.large.pairs.empty()) {
+        gather_forces(t, T);
+      } else {
 #pragma omp single
-      finish_forces(T, true);
+        finish_forces(T, true);
+      }
       kick(t, T, rot, mine);
     }
     if constexpr (Walls::moves) {
@@ -688,12 +698,12 @@ class DemSystem {
     }
     split_.builds = pairs.builds;
   }
-  static constexpr double kContactWeight = 4.0;  // cost of a touching pair over a listed one
-  // Of integrating a moving bead. The 1-thread profile's share (7 % against
-  // 84 % for the pairs) gives 1.5, which left the thread without the base
-  // waiting (perf); 4 measured 1.15x faster on two threads than halves by
-  // pair count, 1.5 no faster (bench incline3d-thin, interleaved runs).
-  static constexpr double kBeadWeight = 4.0;
+  // Weights measured on the thin incline, two threads (perf samples per
+  // thread): with the batched contact law, 4 and 4 left the thread with the
+  // base 1.6x the other's force work; 8 and 2 balance them within 12 %
+  // (timings of 6 to 10 and 1 to 2 are within noise of each other).
+  static constexpr double kContactWeight = 8.0;  // cost of a touching pair over a listed one
+  static constexpr double kBeadWeight = 2.0;     // of integrating a moving bead
 
   // The thread count of a step: one for small systems, where the threads
   // would cost more than they save.
@@ -702,7 +712,7 @@ class DemSystem {
   // current for T threads, else equal counts.
   std::ptrdiff_t bead_begin(int t, int T) const {
     if (T == 1) return t == 0 ? 0 : std::ptrdiff_t(p.size());
-    if (split_.builds == pairs.builds && split_.own.size() == std::size_t(T) + 1) return std::ptrdiff_t(split_.own[t]);
+    if (split_current(T)) return std::ptrdiff_t(split_.own[t]);
     return std::ptrdiff_t(p.size() * std::size_t(t) / std::size_t(T));
   }
 
@@ -718,15 +728,19 @@ class DemSystem {
     finish_forces(T, correct_crossings);
   }
 
+  bool split_current(int T) const { return split_.builds == pairs.builds && split_.own.size() == std::size_t(T) + 1; }
+  bool forces_prepared(int T) const { return workspaces_.size() >= std::size_t(T) && (T == 1 || split_current(T)); }
   void prepare_forces(int T) {
     if (workspaces_.size() < std::size_t(T)) workspaces_.resize(T);
-    if (T > 1 && (split_.builds != pairs.builds || split_.own.size() != std::size_t(T) + 1)) split_beads(T);
+    if (T > 1 && !split_current(T)) split_beads(T);
   }
 
   // Thread t's part of the force evaluation: its beads' forces zeroed, then
   // the pairs of the small block that its beads lead.
   void thread_forces(int t, int T, bool correct_crossings) {
     auto& small = pairs.small;
+    workspaces_[t].spill.clear();  // read by the other threads after the last step's forces
+    workspaces_[t].impulses.clear();
     if (T == 1) {
       zero_forces(0, p.size());
       block_forces(small, correct_crossings, 0, small.pairs.size(), p.size(), workspaces_[0]);
@@ -734,6 +748,36 @@ class DemSystem {
     }
     zero_forces(split_.own[t], split_.own[t + 1]);
     block_forces(small, correct_crossings, split_.first[t], split_.first[t + 1], split_.own[t + 1], workspaces_[t]);
+  }
+
+  // Thread t's share of finish_forces when there is no large block: the
+  // forces the other threads spilled on its beads and the crossing
+  // corrections of its beads, each bead's in the same order as
+  // finish_forces adds them (so the results are bitwise the same), and, on
+  // thread 0, the energy accounts.
+  void gather_forces(int t, int T) {
+    const std::uint32_t lo = std::uint32_t(bead_begin(t, T)), hi = std::uint32_t(bead_begin(t + 1, T));
+    for (int u = 0; u < T; ++u)
+      for (const auto& sp : workspaces_[u].spill)
+        if (sp.j >= lo && sp.j < hi) {
+          p.f[sp.j] += sp.f;
+          if constexpr (Friction) p.torque[sp.j] += sp.torque;
+        }
+    for (int u = 0; u < T; ++u)
+      for (const auto& [i, dv] : workspaces_[u].impulses)
+        if (i >= lo && i < hi) p.v[i] += dv;
+    if (t == 0) add_energy_accounts(T);
+  }
+
+  // The energy the threads' force loops dissipated this step, in thread order.
+  void add_energy_accounts(int T) {
+    for (int u = 0; u < T; ++u) {
+      Workspace& ws = workspaces_[u];
+      dissipated_.normal_damping += ws.normal_damping;
+      dissipated_.friction += ws.friction;
+      if constexpr (Walls::moves) walls.work += ws.wall_work;
+      ws.normal_damping = ws.friction = ws.wall_work = 0.0;
+    }
   }
 
   // After every thread's part: the spilled forces, the large block, the
@@ -749,15 +793,13 @@ class DemSystem {
     }
     block_forces(pairs.large, correct_crossings, 0, pairs.large.pairs.size(), p.size(), workspaces_[0]);
     for (int t = 0; t < T; ++t) {
-      Workspace& ws = workspaces_[t];
-      for (const auto& [i, dv] : ws.impulses) p.v[i] += dv;
-      ws.impulses.clear();
-      if (correct_crossings) {  // a reset's evaluation is not a step: it dissipates nothing
-        dissipated_.normal_damping += ws.normal_damping;
-        dissipated_.friction += ws.friction;
-        if constexpr (Walls::moves) walls.work += ws.wall_work;
-      }
-      ws.normal_damping = ws.friction = ws.wall_work = 0.0;
+      for (const auto& [i, dv] : workspaces_[t].impulses) p.v[i] += dv;
+      workspaces_[t].impulses.clear();
+    }
+    if (correct_crossings) {  // a reset's evaluation is not a step: it dissipates nothing
+      add_energy_accounts(T);
+    } else {
+      for (int t = 0; t < T; ++t) workspaces_[t].normal_damping = workspaces_[t].friction = workspaces_[t].wall_work = 0.0;
     }
   }
 };
