@@ -498,7 +498,8 @@ class DemSystem {
   // Pairs [m_begin, m_end) of a block. They are sorted by i: bead i's force
   // is accumulated in registers over the run of its pairs. Forces on beads
   // at or above own_end belong to another thread: they go to ws.spill and
-  // are added after the threads join.
+  // are added once every thread's loop is done (gather_forces or
+  // finish_forces).
   //
   // In batches of up to Batch::capacity pairs that touch or touched at the
   // last step (about half of a dense bed's listed pairs are only within the
