@@ -89,7 +89,8 @@ template <int D, bool Friction>
       double zold[D], ft[D];
       each_axis<D>([&](int c) {
         zold[c] = (z[c] - zn * n[c]) * scale;
-        z[c] = zold[c] + vt[c] * dt;      });
+        z[c] = zold[c] + vt[c] * dt;
+      });
       const double ks = ratio * kn, limit = mu * std::abs(fn);
       each_axis<D>([&](int c) { ft[c] = -ks * z[c]; });
       const double ft2 = dot<D>(ft, ft);
@@ -100,13 +101,15 @@ template <int D, bool Friction>
         ft[c] = slide ? ft[c] * cap : ft[c];
         zcap[c] = ft[c] * inv_ks;
         sum[c] = zold[c] + zcap[c];
-        diff[c] = z[c] - zcap[c];      });
+        diff[c] = z[c] - zcap[c];
+      });
       const double dissipated = 0.5 * ks * dot<D>(sum, diff);
       b.sliding[k] = slide ? dissipated : 0.0;
       each_axis<D>([&](int c) {
         b.zeta[c][k] = slide ? zcap[c] : z[c];
         b.force[c][k] = fn * n[c] + ft[c];
-        b.vt[c][k] = vt[c];      });
+        b.vt[c][k] = vt[c];
+      });
       if constexpr (D == 3) {  // -n x F_t
         b.torque[0][k] = -(n[1] * ft[2] - n[2] * ft[1]);
         b.torque[1][k] = -(n[2] * ft[0] - n[0] * ft[2]);
