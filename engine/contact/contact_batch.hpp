@@ -4,9 +4,10 @@
 // contact's forces and new state with no indirect access (a loop the
 // compiler vectorises across contacts), and the loop scatters the results.
 //
-// The arithmetic is contact_law.hpp's, expression for expression (same
-// operations in the same order, no fused multiply-add), so the results are
-// bitwise those of the one-contact kernels. Every lane is evaluated as a
+// The model is contact_law.hpp's. The arithmetic is that of the one-contact
+// kernels this replaced, expression for expression (same operations in the
+// same order, no fused multiply-add), so results are bitwise those of the
+// force loop before it (revision 366b12a). Every lane is evaluated as a
 // contact that goes on; the force loop handles the contacts that begin or
 // end in the step (their impulse corrections and energy terms) when it
 // scatters.

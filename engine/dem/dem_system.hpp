@@ -701,7 +701,7 @@ class DemSystem {
   }
   // Weights measured on the thin incline, two threads (perf samples per
   // thread): with the batched contact law, 4 and 4 left the thread with the
-  // base 1.6x the other's force work; 8 and 2 balance them within 12 %
+  // base 1.6x the other's force work; 8 and 2 balance them within 13 %
   // (timings of 6 to 10 and 1 to 2 are within noise of each other).
   static constexpr double kContactWeight = 8.0;  // cost of a touching pair over a listed one
   static constexpr double kBeadWeight = 2.0;     // of integrating a moving bead
