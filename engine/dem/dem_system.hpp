@@ -29,6 +29,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -49,10 +50,14 @@
 
 namespace granseg {
 
+// Bitwise +0.0, what a default State holds.
+inline bool is_zero_bits(double x) { return std::bit_cast<std::uint64_t>(x) == 0; }
+
 struct NormalState {
   double overlap = 0.0;  // > 0 while in contact (last step's overlap)
   double fn = 0.0;       // last step's normal force magnitude
   void swap_beads() {}   // symmetric in i and j
+  bool is_default() const { return is_zero_bits(overlap) && is_zero_bits(fn); }
   template <class Self, class Ar>
   static void archive_fields(Self& s, Ar& ar) { ar(s.overlap, s.fn); }
 };
@@ -61,6 +66,11 @@ template <int D>
 struct FrictionState : NormalState {
   typename Dim<D>::Vec zeta = Dim<D>::Vec::Zero();  // tangential displacement of i relative to j
   void swap_beads() { zeta = -zeta; }
+  bool is_default() const {
+    bool zero = NormalState::is_default();
+    for (int c = 0; c < D; ++c) zero = zero && is_zero_bits(zeta[c]);
+    return zero;
+  }
   template <class Self, class Ar>
   static void archive_fields(Self& s, Ar& ar) {
     NormalState::archive_fields(s, ar);
@@ -369,6 +379,7 @@ class DemSystem {
   void rebuild() {
     if (sticky_plane) account_wall_pairs();
     wrap();
+    pairs.drop_stateless();  // before reorder(): renumbers the contacts only
     if (sort_every_builds && pairs.builds % sort_every_builds == 0) reorder();
     pairs.build(p, box);
     x_built_ = p.x;

@@ -94,6 +94,19 @@ struct PairBlock {
     state.swap(s2);
   }
 
+  // Drops the pairs whose State is the default one, bit for bit: the next
+  // build gives a new pair that State anyway, so what it carries across is
+  // unchanged. Done before a rebuild (and before the renumbering of a
+  // reorder), so that the rebuild holds the contacts and one full list, not
+  // two: 80 instead of 108 bytes per listed 3D pair at the peak.
+  void drop_stateless() {
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (!state[k].is_default()) pairs[kept] = pairs[k], state[kept] = state[k], ++kept;
+    pairs.resize(kept), state.resize(kept);
+    pairs.shrink_to_fit(), state.shrink_to_fit();
+  }
+
   // Copies the state of pairs present in both `old` and this block.
   void carry_state_from(const PairBlock& old) {
     state.assign(pairs.size(), State{});
@@ -134,7 +147,16 @@ class PairList {
   static void archive_fields(Self& s, Ar& ar) {
     std::uint64_t builds = s.builds;
     ar(s.small, s.large, s.skin, s.large_radius_threshold, builds);
-    if constexpr (!std::is_const_v<Self>) s.builds = static_cast<std::size_t>(builds);
+    if constexpr (!std::is_const_v<Self>) {
+      s.builds = static_cast<std::size_t>(builds);
+      s.small_listed_ = s.small.pairs.size();
+    }
+  }
+
+  // Before build() (which calls it too): see PairBlock::drop_stateless.
+  void drop_stateless() {
+    small.drop_stateless();
+    large.drop_stateless();
   }
 
   void clear_state() {
@@ -144,6 +166,7 @@ class PairList {
   void build(const Particles<D>& p, const Box<D>& box) {
     images.set(box);
     classify(p);
+    drop_stateless();
     Block new_small, new_large;
     build_grid(p, box);
     build_small_pairs(p, box, new_small);
@@ -152,10 +175,12 @@ class PairList {
     new_large.carry_state_from(large);
     small = std::move(new_small);
     large = std::move(new_large);
+    small_listed_ = small.pairs.size();
     ++builds;
   }
 
  private:
+  std::size_t small_listed_ = 0;  // small pairs listed at the last build: the next one reserves as many
   double cell_size_ = 0.0;
   double small_radius_max_ = 0.0;
   std::array<int, D> ncell_{};
@@ -236,7 +261,7 @@ class PairList {
   }
 
   void build_small_pairs(const Particles<D>& p, const Box<D>& box, Block& out) const {
-    out.pairs.reserve(small.pairs.size() + small.pairs.size() / 8 + 16);
+    out.pairs.reserve(small_listed_ + small_listed_ / 8 + 16);
     constexpr int nstencil = D == 2 ? 9 : 27;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (is_large_[i]) continue;
