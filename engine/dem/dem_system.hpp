@@ -453,56 +453,79 @@ class DemSystem {
   // wall beads moved to their new angle, beads touching the sticky plane
   // frozen, and whether a bead has moved far enough to need a rebuild.
   void kick_drift(int t, int T, const Rotation& rot, ThreadSums& sums) {
-    const double h = 0.5 * dt;
+    // Arrays and constants in locals: Eigen's vector stores may alias
+    // anything, and with members the compiler reloads every array's address
+    // after each store (about a third of this loop's instructions).
+    const double h = 0.5 * dt, step_dt = dt;
     const double max_disp2 = 0.25 * pairs.skin * pairs.skin;
+    const Vec g = gravity;
+    const bool sticky = sticky_plane;
     constexpr int vz = Dim<D>::vertical;
+    Vec* const x = p.x.data();
+    Vec* const v = p.v.data();
+    AngVec* const w = p.w.data();
+    const Vec* const f = p.f.data();
+    const AngVec* const torque = p.torque.data();
+    const double* const inv_mass = p.inv_mass.data();
+    const double* const inv_inertia = p.inv_inertia.data();
+    const double* const radius = p.radius.data();
+    const Vec* const x_built = x_built_.data();
+    Vec* const vp = vp_.data();
+    bool need_rebuild = false;
     for (std::ptrdiff_t i = bead_begin(t, T), end = bead_begin(t + 1, T); i < end; ++i) {
-      const double im = p.inv_mass[i];
+      const double im = inv_mass[i];
       if (im == 0.0) {
         if constexpr (Walls::moves) {  // solid-body rotation, set from the closed form
           const Vec r1 = Walls::rotate(walls.ref[i], rot.c1, rot.s1);
           const Vec dx = in_plane(r1 - Walls::rotate(walls.ref[i], rot.c0, rot.s0));
-          sums.wall_work -= 0.5 * p.f[i].dot(dx);
-          if constexpr (Friction) sums.wall_work -= 0.5 * dt * Walls::ang_dot(p.torque[i], p.w[i]);
+          sums.wall_work -= 0.5 * f[i].dot(dx);
+          if constexpr (Friction) sums.wall_work -= 0.5 * step_dt * Walls::ang_dot(torque[i], w[i]);
           place_wall_bead(i, r1);
-          if ((p.x[i] - x_built_[i]).squaredNorm() > max_disp2) sums.need_rebuild = true;
+          if ((x[i] - x_built[i]).squaredNorm() > max_disp2) need_rebuild = true;
         }
-        vp_[i] = p.v[i];  // static walls: at rest
+        vp[i] = v[i];  // static walls: at rest
         continue;
       }
-      const Vec a = p.f[i] * im + gravity;
-      p.v[i] += h * a;
-      p.x[i] += dt * p.v[i];
-      vp_[i] = p.v[i] + h * a;
-      if constexpr (Friction) {
-        const AngVec alpha = p.torque[i] * p.inv_inertia[i];
-        p.w[i] += h * alpha;
-      }
-      if (sticky_plane && p.type[i] == BeadType::flowing && p.x[i][vz] <= p.radius[i]) {
+      const Vec a = f[i] * im + g;
+      const Vec vi = v[i] + h * a;
+      const Vec xi = x[i] + step_dt * vi;
+      v[i] = vi;
+      x[i] = xi;
+      vp[i] = vi + h * a;
+      if constexpr (Friction) w[i] += h * (torque[i] * inv_inertia[i]);
+      if (sticky && p.type[i] == BeadType::flowing && xi[vz] <= radius[i]) {
         sums.frozen += bead_kinetic_energy(i);
         p.freeze(i);
-        vp_[i].setZero();
-        sums.need_rebuild = true;  // wall-wall pairs must leave the list
+        vp[i].setZero();
+        need_rebuild = true;  // wall-wall pairs must leave the list
       }
-      if ((p.x[i] - x_built_[i]).squaredNorm() > max_disp2) sums.need_rebuild = true;
+      if ((xi - x_built[i]).squaredNorm() > max_disp2) need_rebuild = true;
     }
+    if (need_rebuild) sums.need_rebuild = true;
   }
 
   // Second half kick for thread t's beads, with the new forces.
   void kick(int t, int T, const Rotation& rot, ThreadSums& sums) {
-    const double h = 0.5 * dt;
+    const double h = 0.5 * dt, step_dt = dt;
+    const Vec g = gravity;
+    Vec* const v = p.v.data();
+    AngVec* const w = p.w.data();
+    const Vec* const f = p.f.data();
+    const AngVec* const torque = p.torque.data();
+    const double* const inv_mass = p.inv_mass.data();
+    const double* const inv_inertia = p.inv_inertia.data();
     for (std::ptrdiff_t i = bead_begin(t, T), end = bead_begin(t + 1, T); i < end; ++i) {
-      const double im = p.inv_mass[i];
+      const double im = inv_mass[i];
       if (im == 0.0) {
         if constexpr (Walls::moves) {
           const Vec dx = in_plane(Walls::rotate(walls.ref[i], rot.c1, rot.s1) - Walls::rotate(walls.ref[i], rot.c0, rot.s0));
-          sums.wall_work_kick -= 0.5 * p.f[i].dot(dx);
-          if constexpr (Friction) sums.wall_work_kick -= 0.5 * dt * Walls::ang_dot(p.torque[i], p.w[i]);
+          sums.wall_work_kick -= 0.5 * f[i].dot(dx);
+          if constexpr (Friction) sums.wall_work_kick -= 0.5 * step_dt * Walls::ang_dot(torque[i], w[i]);
         }
         continue;
       }
-      p.v[i] += h * (p.f[i] * im + gravity);
-      if constexpr (Friction) p.w[i] += h * (p.torque[i] * p.inv_inertia[i]);
+      v[i] += h * (f[i] * im + g);
+      if constexpr (Friction) w[i] += h * (torque[i] * inv_inertia[i]);
     }
   }
 
@@ -533,6 +556,17 @@ class DemSystem {
     const ContactConstants constants{normal.linear(), stiffness_ratio, friction, dt};
     double damping = 0.0;                     // energy dissipated this step (dem/energy.hpp)
     [[maybe_unused]] double sliding = 0.0;
+    // Arrays in locals, as in kick_drift: Eigen's stores may alias anything.
+    const auto* const listed = block.pairs.data();
+    auto* const state = block.state.data();
+    const Vec* const x = p.x.data();
+    const Vec* const v = p.v.data();
+    const Vec* const vp = vp_.data();
+    const AngVec* const w = p.w.data();
+    Vec* const f = p.f.data();
+    AngVec* const torque = p.torque.data();
+    const double* const radius = p.radius.data();
+    const double* const inv_mass = p.inv_mass.data();
     Batch b;  // about 13 KB, uninitialised: passes 1 and 2 fill what the kernel reads
     std::uint32_t bm[capacity];  // the batch's pair indices
     // The run of pairs of bead i in progress (it may span batches).
@@ -542,33 +576,33 @@ class DemSystem {
     AngVec ti = Dim<D>::ang_zero();
     const auto flush = [&] {
       if (i == std::uint32_t(-1)) return;
-      p.f[i] += fi;
-      if constexpr (Friction) p.torque[i] += ti;
+      f[i] += fi;
+      if constexpr (Friction) torque[i] += ti;
     };
     for (std::size_t m = m_begin; m < m_end;) {
       std::size_t count = 0;
       for (; m < m_end && count < capacity; ++m) {
-        const auto pr = block.pairs[m];
-        const Vec dx = p.x[pr.i] - (p.x[pr.j] + shift[pr.image]);
+        const auto pr = listed[m];
+        const Vec dx = x[pr.i] - (x[pr.j] + shift[pr.image]);
         const double r2 = dx.squaredNorm();
-        const double rsum = p.radius[pr.i] + p.radius[pr.j];
+        const double rsum = radius[pr.i] + radius[pr.j];
         bm[count] = static_cast<std::uint32_t>(m);
         for (int c = 0; c < D; ++c) b.n[c][count] = dx[c];
         b.r2[count] = r2;
         b.rsum[count] = rsum;
-        count += (r2 < rsum * rsum) | (block.state[m].overlap > 0.0);
+        count += (r2 < rsum * rsum) | (state[m].overlap > 0.0);
       }
       b.count = count;
       for (std::size_t k = 0; k < count; ++k) {
-        const auto pr = block.pairs[bm[k]];
-        const State& st = block.state[bm[k]];
-        const Vec vrel = vp_[pr.i] - vp_[pr.j];
+        const auto pr = listed[bm[k]];
+        const State& st = state[bm[k]];
+        const Vec vrel = vp[pr.i] - vp[pr.j];
         for (int c = 0; c < D; ++c) b.vrel[c][k] = vrel[c];
-        b.inv_mass_sum[k] = p.inv_mass[pr.i] + p.inv_mass[pr.j];
+        b.inv_mass_sum[k] = inv_mass[pr.i] + inv_mass[pr.j];
         b.overlap0[k] = st.overlap, b.fn0[k] = st.fn;
         if constexpr (Friction) {
-          const Vec vh = p.v[pr.i] - p.v[pr.j];
-          const AngVec wsum = p.radius[pr.i] * p.w[pr.i] + p.radius[pr.j] * p.w[pr.j];
+          const Vec vh = v[pr.i] - v[pr.j];
+          const AngVec wsum = radius[pr.i] * w[pr.i] + radius[pr.j] * w[pr.j];
           for (int c = 0; c < D; ++c) b.vh[c][k] = vh[c], b.zeta[c][k] = st.zeta[c];
           if constexpr (D == 3)
             for (int c = 0; c < 3; ++c) b.wsum[c][k] = wsum[c];
@@ -579,17 +613,17 @@ class DemSystem {
       evaluate_contacts(b, constants);
       for (std::size_t k = 0; k < count; ++k) {
         const std::size_t m_k = bm[k];
-        const auto pr = block.pairs[m_k];
-        State& st = block.state[m_k];
+        const auto pr = listed[m_k];
+        State& st = state[m_k];
         if (pr.i != i) {
           flush();
           i = pr.i;
-          ri = p.radius[i], imi = p.inv_mass[i];
+          ri = radius[i], imi = inv_mass[i];
           fi = Vec::Zero();
           ti = Dim<D>::ang_zero();
         }
         const std::uint32_t j = pr.j;
-        const double imj = p.inv_mass[j];
+        const double imj = inv_mass[j];
         Vec n;
         for (int c = 0; c < D; ++c) n[c] = b.n[c][k];
         if (b.r2[k] >= b.rsum[k] * b.rsum[k]) {  // contact ended during this step
@@ -600,7 +634,7 @@ class DemSystem {
             const double J = s * h * (st.fn + fc) - h * st.fn;     // impulse correction
             ws.impulses.push_back({i, (J * imi) * n});
             ws.impulses.push_back({j, (-J * imj) * n});
-            if constexpr (Walls::moves) ws.wall_work += impulse_work(J, n, imi, imj, vp_[i], vp_[j]);
+            if constexpr (Walls::moves) ws.wall_work += impulse_work(J, n, imi, imj, vp[i], vp[j]);
             damping -= 0.5 * (st.fn - sk * st.overlap + fc) * st.overlap;
             if constexpr (Friction) {
               // With no normal force the Coulomb cap is zero: the spring
@@ -623,7 +657,7 @@ class DemSystem {
             const double J = h * (in_contact * (fn - b.c[k] * vn) - fn);
             ws.impulses.push_back({i, (J * imi) * n});
             ws.impulses.push_back({j, (-J * imj) * n});
-            if constexpr (Walls::moves) ws.wall_work += impulse_work(J, n, imi, imj, vp_[i], vp_[j]);
+            if constexpr (Walls::moves) ws.wall_work += impulse_work(J, n, imi, imj, vp[i], vp[j]);
           }
           damping += b.damping[k];
         }
@@ -641,12 +675,12 @@ class DemSystem {
           else
             tq = b.torque[0][k];
           ti += ri * tq;
-          tj = p.radius[j] * tq;
+          tj = radius[j] * tq;
         }
         fi += force;
         if (j < own_end) {
-          p.f[j] -= force;
-          if constexpr (Friction) p.torque[j] += tj;
+          f[j] -= force;
+          if constexpr (Friction) torque[j] += tj;
         } else {
           ws.spill.push_back({j, -force, tj});
         }
