@@ -363,3 +363,44 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(walton_rule_against_a_wall, T, Dims) {
     BOOST_TEST(e_before - e_after == sys.counters().dissipated, boost::test_tools::tolerance(1e-12));
   }
 }
+
+// run_collisions returns when no bead-bead collision is coming: a lone bead
+// bouncing between two walls makes wall collisions only.
+BOOST_AUTO_TEST_CASE_TEMPLATE(run_collisions_returns_when_none_is_coming, T, Dims) {
+  constexpr int D = T::value;
+  constexpr int z = Dim<D>::vertical;
+  using Vec = typename Dim<D>::Vec;
+  Box<D> box;
+  for (int k = 0; k < D; ++k) box.hi[k] = 10, box.periodic[k] = k != z;
+  Particles<D> p;
+  p.add(Vec::Constant(5.0), 0.5, 1.0, BeadType::flowing, 1);
+  p.v[0] = Vec::Constant(0.3);
+  p.v[0][z] = 1.0;
+  EdmdSystem<D, false, false, true> sys(p, box, {});
+  sys.run_collisions(1);
+  BOOST_TEST(sys.counters().collisions == 0u);
+  BOOST_TEST(sys.counters().wall_collisions > 20u);
+}
+
+// Beads of infinite mass: two that moved could meet (impulse 0 / 0), so they
+// must be at rest, and under gravity they would fall, so they are refused.
+BOOST_AUTO_TEST_CASE_TEMPLATE(infinite_mass_beads_must_be_at_rest, T, Dims) {
+  constexpr int D = T::value;
+  using Vec = typename Dim<D>::Vec;
+  Box<D> box;
+  for (int k = 0; k < D; ++k) box.hi[k] = 10, box.periodic[k] = true;
+  Particles<D> p;
+  Vec x = Vec::Constant(5.0);
+  p.add(x, 0.5, 1.0, BeadType::flowing, 1);
+  x[0] += 2.0;
+  p.add(x, 0.5, 1.0, BeadType::flowing, 2);
+  p.freeze(0), p.freeze(1);
+  EdmdSystem<D> at_rest(p, box, {});
+  at_rest.run_collisions(1);
+  BOOST_TEST(at_rest.counters().collisions == 0u);
+  Vec g = Vec::Zero();
+  g[Dim<D>::vertical] = -1.0;
+  BOOST_CHECK_THROW((EdmdSystem<D, true>(p, box, {}, g)), std::invalid_argument);
+  p.v[1][0] = -1.0;  // towards bead 0
+  BOOST_CHECK_THROW(EdmdSystem<D>(p, box, {}), std::invalid_argument);
+}

@@ -125,6 +125,7 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/box.hpp"
@@ -199,6 +200,20 @@ class EdmdSystem {
       throw std::invalid_argument("EdmdSystem: need friction >= 0 and -1 <= tangential_restitution <= 1");
     if (!Spin && settings.friction != 0)
       throw std::invalid_argument("EdmdSystem: friction needs the Spin variant (EdmdSystem<D, Gravity, true>)");
+    // Infinite mass: a bead the collisions never move. Two of them must not
+    // meet (the impulse would be 0 / 0), so they stay at rest; under gravity
+    // they would fall (static beads under gravity: event/edmd_deposit.hpp).
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.inv_mass[i] == 0) {
+        if (Gravity && gravity != Vec::Zero())
+          throw std::invalid_argument("EdmdSystem: bead " + std::to_string(i) +
+                                      " has infinite mass (inv_mass 0) and would fall under gravity; "
+                                      "static beads under gravity are EdmdDeposit's");
+        if (p.v[i] != Vec::Zero())
+          throw std::invalid_argument("EdmdSystem: bead " + std::to_string(i) +
+                                      " has infinite mass (inv_mass 0) and moves: such beads must be at rest, "
+                                      "so that no two of them meet");
+      }
     const std::size_t n = p.size();
     beads_.resize(n);
     inv_mass_ = p.inv_mass;
@@ -258,10 +273,19 @@ class EdmdSystem {
     while (calendar_.next_time() <= t_end) step();
     now_ = std::max(now_, t_end);
   }
-  // Processes events until n more collisions have happened (or none is left).
+  // Processes events until n more bead-bead collisions have happened, or
+  // until none is coming: no event left, or 1000 events per bead in a row
+  // without one (a lone bead between walls, beads whose paths never meet; a
+  // gas makes a few events per collision).
   void run_collisions(std::uint64_t n) {
     const std::uint64_t target = counters_.collisions + n;
-    while (counters_.collisions < target && calendar_.next_time() < EventCalendar::never) step();
+    const std::uint64_t patience = 1000 * (size() + 1);
+    std::uint64_t last = counters_.collisions, without = 0;
+    while (counters_.collisions < target && calendar_.next_time() < EventCalendar::never && without < patience) {
+      step();
+      if (counters_.collisions != last) last = counters_.collisions, without = 0;
+      else ++without;
+    }
   }
 
   // Position (wrapped into the box) and velocity at the present time.
