@@ -455,7 +455,7 @@ class DemSystem {
   void kick_drift(int t, int T, const Rotation& rot, ThreadSums& sums) {
     // Arrays and constants in locals: Eigen's vector stores may alias
     // anything, and with members the compiler reloads every array's address
-    // after each store (about a third of this loop's instructions).
+    // after each store (a quarter of this loop's instructions, callgrind).
     const double h = 0.5 * dt, step_dt = dt;
     const double max_disp2 = 0.25 * pairs.skin * pairs.skin;
     const Vec g = gravity;
