@@ -444,6 +444,25 @@ class DemSystem {
     return r;
   }
 
+  // The bead arrays as plain pointers, for the step's loops. Eigen's vector
+  // stores may alias anything, so through the members the compiler reloads
+  // every array's address after each store (a quarter of kick_drift's
+  // instructions, callgrind); taken into locals, they stay in registers.
+  struct BeadArrays {
+    Vec* x;
+    Vec* v;
+    AngVec* w;
+    Vec* f;
+    AngVec* torque;
+    const double* inv_mass;
+    const double* inv_inertia;
+    const double* radius;
+  };
+  BeadArrays bead_arrays() {
+    return {p.x.data(),        p.v.data(),           p.w.data(),          p.f.data(), p.torque.data(),
+            p.inv_mass.data(), p.inv_inertia.data(), p.radius.data()};
+  }
+
   // A thread integrates the beads whose forces it computes (split_): they
   // stay in its core's cache between the two. (Integration ranges of equal
   // moving-bead counts, each region balanced on its own, measured 15 %
@@ -453,22 +472,12 @@ class DemSystem {
   // wall beads moved to their new angle, beads touching the sticky plane
   // frozen, and whether a bead has moved far enough to need a rebuild.
   void kick_drift(int t, int T, const Rotation& rot, ThreadSums& sums) {
-    // Arrays and constants in locals: Eigen's vector stores may alias
-    // anything, and with members the compiler reloads every array's address
-    // after each store (a quarter of this loop's instructions, callgrind).
-    const double h = 0.5 * dt, step_dt = dt;
+    const auto [x, v, w, f, torque, inv_mass, inv_inertia, radius] = bead_arrays();
+    const double h = 0.5 * dt, step_dt = dt;  // constants in locals too, for the same reason
     const double max_disp2 = 0.25 * pairs.skin * pairs.skin;
     const Vec g = gravity;
     const bool sticky = sticky_plane;
     constexpr int vz = Dim<D>::vertical;
-    Vec* const x = p.x.data();
-    Vec* const v = p.v.data();
-    AngVec* const w = p.w.data();
-    const Vec* const f = p.f.data();
-    const AngVec* const torque = p.torque.data();
-    const double* const inv_mass = p.inv_mass.data();
-    const double* const inv_inertia = p.inv_inertia.data();
-    const double* const radius = p.radius.data();
     const Vec* const x_built = x_built_.data();
     Vec* const vp = vp_.data();
     bool need_rebuild = false;
@@ -506,14 +515,9 @@ class DemSystem {
 
   // Second half kick for thread t's beads, with the new forces.
   void kick(int t, int T, const Rotation& rot, ThreadSums& sums) {
+    const auto [x, v, w, f, torque, inv_mass, inv_inertia, radius] = bead_arrays();
     const double h = 0.5 * dt, step_dt = dt;
     const Vec g = gravity;
-    Vec* const v = p.v.data();
-    AngVec* const w = p.w.data();
-    const Vec* const f = p.f.data();
-    const AngVec* const torque = p.torque.data();
-    const double* const inv_mass = p.inv_mass.data();
-    const double* const inv_inertia = p.inv_inertia.data();
     for (std::ptrdiff_t i = bead_begin(t, T), end = bead_begin(t + 1, T); i < end; ++i) {
       const double im = inv_mass[i];
       if (im == 0.0) {
@@ -556,17 +560,10 @@ class DemSystem {
     const ContactConstants constants{normal.linear(), stiffness_ratio, friction, dt};
     double damping = 0.0;                     // energy dissipated this step (dem/energy.hpp)
     [[maybe_unused]] double sliding = 0.0;
-    // Arrays in locals, as in kick_drift: Eigen's stores may alias anything.
-    const auto* const listed = block.pairs.data();
+    const auto [x, v, w, f, torque, inv_mass, inv_inertia, radius] = bead_arrays();
+    const auto* const listed = block.pairs.data();  // in locals too, as bead_arrays()
     auto* const state = block.state.data();
-    const Vec* const x = p.x.data();
-    const Vec* const v = p.v.data();
     const Vec* const vp = vp_.data();
-    const AngVec* const w = p.w.data();
-    Vec* const f = p.f.data();
-    AngVec* const torque = p.torque.data();
-    const double* const radius = p.radius.data();
-    const double* const inv_mass = p.inv_mass.data();
     Batch b;  // about 13 KB, uninitialised: passes 1 and 2 fill what the kernel reads
     std::uint32_t bm[capacity];  // the batch's pair indices
     // The run of pairs of bead i in progress (it may span batches).
