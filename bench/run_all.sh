@@ -21,7 +21,8 @@
 # from a run that read its bed from the data file, not one that prepared it.
 # Environment: BUILD_DIR (default build), BENCH_OUT (default results/bench),
 # BENCH_STEPS (timed steps of each DEM case, default 5000), LAMMPS_NPROCS
-# (default 1), BENCH_CASES (DEM cases to run, default all of experiments/bench/).
+# (default 1), BENCH_CASES (DEM cases to run, default all of experiments/bench/),
+# BENCH_TRACER_PAIRS (paired runs behind each tracer-cost target, default 5).
 # Plain bash/awk on purpose: no jq or python on CI machines.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -79,6 +80,31 @@ granseg bench fill-incline3d --out "$out"
 echo "-- fill-tumbler2d (the 2D tumbler's hybrid fill against DEM alone, about a minute)"
 granseg bench fill-tumbler2d --out "$out"
 
+# The tracer targets compare two short runs (the 2D bed has 1,684 beads: 0.2 s
+# a run), which a busy machine moves by 10 % either way: each tracer case and
+# its -none twin are timed again in turn, and the target is the median of the
+# pairs' ratios.
+pairs=${BENCH_TRACER_PAIRS:-5}
+paired_dir=$(mktemp -d "${TMPDIR:-/tmp}/granseg-bench-pairs.XXXXXX")
+trap 'rm -rf "$paired_dir"' EXIT
+tracer_cost() {  # cost per particle-step of tracer case $1 over its -none twin: median of paired runs
+  local c=$1 k r=""
+  [[ -r "$out/$c.data" && -r "$out/$c-none.data" ]] || { echo null; return; }
+  ln -sf "$(cd "$out" && pwd)/$c.data" "$(cd "$out" && pwd)/$c-none.data" "$paired_dir/"
+  for ((k = 0; k < pairs; ++k)); do
+    granseg bench "$c" --out "$paired_dir" --steps "$steps" >/dev/null
+    granseg bench "$c-none" --out "$paired_dir" --steps "$steps" >/dev/null
+    r+="$(ratio "$(json_num "$paired_dir/$c-none-granseg.json" particle_steps_per_second)" \
+      "$(json_num "$paired_dir/$c-granseg.json" particle_steps_per_second)") "
+  done
+  echo "$r" | tr ' ' '\n' | grep -v '^$' | LC_ALL=C sort -g | awk '{ v[NR] = $1 } END {
+    if (NR == 0) print "null"; else if (NR % 2) print v[(NR + 1) / 2]; else printf "%.4g", (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
+}
+echo "-- tracer cost: $pairs paired runs of each tracer case and its -none twin"
+ratio20_cost=$(tracer_cost incline3d-ratio20)
+ratio60_cost=$(tracer_cost incline2d-ratio60)
+echo "incline3d-ratio20: $ratio20_cost, incline2d-ratio60: $ratio60_cost (median over no tracer)"
+
 echo "== (b) granseg, two threads: incline3d-thin"
 granseg bench incline3d-thin --out "$out" --steps "$steps" --threads 2
 
@@ -131,10 +157,9 @@ scale=$(rate incline3d-scale-granseg)
   printf '    "thin_incline_granseg_over_lammps_one_core": %s,\n' "$(ratio "$thin" "$(rate incline3d-thin-lammps)")"
   printf '    "scale_incline_granseg_over_lammps_one_core": %s,\n' "$(ratio "$scale" "$(rate incline3d-scale-lammps)")"
   printf '    "two_threads_over_one": %s,\n' "$(ratio "$thin2" "$thin")"
-  printf '    "ratio20_3d_cost_per_particle_step_over_no_tracer": %s,\n' \
-    "$(ratio "$(rate incline3d-ratio20-none-granseg)" "$(rate incline3d-ratio20-granseg)")"
-  printf '    "ratio60_2d_cost_per_particle_step_over_no_tracer": %s,\n' \
-    "$(ratio "$(rate incline2d-ratio60-none-granseg)" "$(rate incline2d-ratio60-granseg)")"
+  printf '    "ratio20_3d_cost_per_particle_step_over_no_tracer": %s,\n' "$ratio20_cost"
+  printf '    "ratio60_2d_cost_per_particle_step_over_no_tracer": %s,\n' "$ratio60_cost"
+  printf '    "tracer_cost_paired_runs": %s,\n' "$pairs"
   printf '    "cost_per_particle_step_70k_over_8k": %s,\n' "$(ratio "$thin" "$scale")"
   printf '    "memory_per_bead_kb": {"granseg": %s, "lammps": %s},\n' \
     "$(per_bead_kb incline3d-thin-granseg incline3d-scale-granseg)" \
