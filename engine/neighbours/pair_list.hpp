@@ -8,8 +8,10 @@
 // Each pair carries a per-contact State (overlap and force of the last step,
 // the tangential displacement when friction is on). The pairs of a block are
 // kept sorted by (i, j), so a rebuild carries every surviving pair's State
-// across by a linear merge. Indices must not change between two builds;
-// whoever reorders beads calls clear_state().
+// across by a linear merge (only pairs with a State other than the default
+// one need carrying, so the others are dropped first: drop_stateless).
+// Indices must not change between two builds: whoever reorders beads
+// renumbers the list (renumber, which keeps the history) or clears it.
 //
 // Periodic images: at build time each pair records which image of j is
 // nearest (a code into a table of shifts), and positions are only wrapped at
