@@ -812,13 +812,17 @@ class DemSystem {
     if (t == 0) add_energy_accounts(T);
   }
 
-  // The energy the threads' force loops dissipated this step, in thread order.
-  void add_energy_accounts(int T) {
+  // The energy the threads' force loops dissipated this step, added in
+  // thread order (unless `count` is false: a reset's evaluation is not a
+  // step and dissipates nothing), and the threads' accounts cleared.
+  void add_energy_accounts(int T, bool count = true) {
     for (int u = 0; u < T; ++u) {
       Workspace& ws = workspaces_[u];
-      dissipated_.normal_damping += ws.normal_damping;
-      dissipated_.friction += ws.friction;
-      if constexpr (Walls::moves) walls.work += ws.wall_work;
+      if (count) {
+        dissipated_.normal_damping += ws.normal_damping;
+        dissipated_.friction += ws.friction;
+        if constexpr (Walls::moves) walls.work += ws.wall_work;
+      }
       ws.normal_damping = ws.friction = ws.wall_work = 0.0;
     }
   }
@@ -839,11 +843,7 @@ class DemSystem {
       for (const auto& [i, dv] : workspaces_[t].impulses) p.v[i] += dv;
       workspaces_[t].impulses.clear();
     }
-    if (correct_crossings) {  // a reset's evaluation is not a step: it dissipates nothing
-      add_energy_accounts(T);
-    } else {
-      for (int t = 0; t < T; ++t) workspaces_[t].normal_damping = workspaces_[t].friction = workspaces_[t].wall_work = 0.0;
-    }
+    add_energy_accounts(T, correct_crossings);
   }
 };
 
