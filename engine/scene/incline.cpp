@@ -4,16 +4,14 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <random>
-#include <sstream>
 
 #include <fmt/format.h>
 
-#include "io/checkpoint.hpp"
 #include "io/input_error.hpp"
 #include "observables/energy_audit.hpp"
 #include "observables/series_analysis.hpp"
 #include "scene/dispatch.hpp"
+#include "scene/flow_scene.hpp"
 #include "scene/hybrid_fill.hpp"
 #include "scene/planned_size.hpp"
 #include "scene/model_factory.hpp"
@@ -76,12 +74,17 @@ struct FlowState {
 };
 
 template <class Sys>
-class Incline {
+class Incline : public FlowScene<Incline<Sys>, Sys, FlowState<Sys::dimension>> {
+  using Base = FlowScene<Incline<Sys>, Sys, FlowState<Sys::dimension>>;
+  friend Base;
+  using Base::s_, Base::hooks_, Base::sys_, Base::next_id_, Base::preparation_, Base::flow_;
+  using Base::total_steps, Base::steps_per, Base::uniform, Base::refresh_tracers;
+
  public:
   static constexpr int D = Sys::dimension;
   using Vec = typename Sys::Vec;
 
-  Incline(const SceneDescription& s, const RunHooks& hooks) : s_(s), hooks_(hooks), rng_(s.run.seed) {
+  Incline(const SceneDescription& s, const RunHooks& hooks) : Base(s, hooks) {
     configure_contact(sys_, s);
     sys_.sort_every_builds = 20;
     d_ = s.beads.diameter;
@@ -113,46 +116,6 @@ class Incline {
   // from a checkpoint, flow() continues where the checkpoint was taken.
   void begin_flow();
   RunOutput flow();
-
-  // The state of the flow after `flow_.step` steps, as a checkpoint archive.
-  std::vector<std::byte> save() const {
-    ArchiveWriter ar;
-    CheckpointHeader h = checkpoint_header_for(s_);
-    h.flow_step = flow_.step;
-    h.flow_steps = total_steps();
-    h.flow_time = sys_.time;
-    write_checkpoint_header(ar, h);
-    ar.section("Incline");
-    std::ostringstream rng;
-    rng << rng_;
-    ar(rng.str(), next_id_, preparation_.dump(), flow_);
-    sys_.save(ar);
-    ar.section("end");
-    return ar.take();
-  }
-
-  // Replaces prepare() + begin_flow(). Throws InputError when the checkpoint
-  // is of another scene (naming the first differing key), ArchiveError when
-  // it cannot be read.
-  void restore(std::span<const std::byte> bytes) {
-    ArchiveReader ar(bytes);
-    const CheckpointHeader h = read_checkpoint_header(ar);
-    check_checkpoint_scene(s_, h, s_.source.empty() ? std::string("scene") : s_.source);
-    ar.section("Incline");
-    std::string rng, preparation;
-    ar(rng, next_id_, preparation, flow_);
-    std::istringstream(rng) >> rng_;
-    preparation_ = nlohmann::json::parse(preparation);
-    sys_.restore(ar);
-    ar.section("end");
-    if (!ar.at_end()) throw ArchiveError("unexpected bytes after the end of the checkpoint");
-    if (flow_.step != h.flow_step || flow_.tracers.size() != flow_.tracer_ids.size() ||
-        flow_.samples.tracer_xyz.size() != flow_.tracers.size())
-      throw ArchiveError("inconsistent flow state in the checkpoint");
-    for (const auto t : flow_.tracers)
-      if (t >= sys_.p.size()) throw ArchiveError("inconsistent flow state in the checkpoint (tracer index)");
-    flow_.resumed_at.push_back(flow_.step);
-  }
 
   LammpsData state() const { return to_lammps_data<D>(sys_.p, sys_.box, s_, "granseg incline state"); }
 
@@ -192,39 +155,17 @@ class Incline {
   }
 
  private:
-  const SceneDescription& s_;
-  const RunHooks& hooks_;
-  std::mt19937_64 rng_;
-  Sys sys_;
+  static constexpr const char* checkpoint_section = "Incline";
+  template <class Self, class Ar>
+  static void archive_scene_fields(Self& s, Ar& ar) { ar(s.next_id_); }
+
   double d_ = 0;
-  std::int64_t next_id_ = 1;
-  nlohmann::json preparation_;
-  FlowState<D> flow_;
-
-  std::uint64_t total_steps() const { return static_cast<std::uint64_t>(std::llround(s_.run.duration / sys_.dt)); }
-  std::uint64_t steps_per(double interval) const {
-    return interval > 0 ? std::max<std::uint64_t>(1, std::llround(interval / sys_.dt)) : 0;
-  }
-
-  // Tracers are followed by index, re-found by id when the engine reorders beads.
-  void refresh_tracers() {
-    if (sys_.reorders == flow_.seen_order) return;
-    flow_.seen_order = sys_.reorders;
-    const auto& p = sys_.p;
-    for (std::size_t i = 0, k = 0; i < p.size() && k < flow_.tracers.size(); ++i)
-      if (p.type[i] == BeadType::tracer)
-        for (std::size_t t = 0; t < flow_.tracer_ids.size(); ++t)
-          if (p.id[i] == flow_.tracer_ids[t]) flow_.tracers[t] = i, ++k;
-  }
 
   void sample();
-
-  void checkpoint(double wall_seconds_now) {
-    flow_.wall_seconds = wall_seconds_now;
-    hooks_.checkpoint({save(), flow_.step, total_steps(), sys_.time});
+  std::string progress_detail() const {
+    if (flow_.tracers.empty()) return "";
+    return "tracer z = " + std::to_string(sys_.p.x[flow_.tracers[0]][D - 1]) + " m";
   }
-
-  double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
 
   void make_box() {
     sys_.box.lo.setZero();
@@ -345,22 +286,9 @@ class Incline {
     EnergyAudit audit;
     audit.begin(sys_.energy_state(), sys_.energy_dissipated());
     const auto t0 = Clock::now();
-    auto last_report = t0;
-    const std::uint64_t chunk = std::max<std::uint64_t>(1, std::llround(0.01 / sys_.dt));
-    bool settled = false;
-    while (sys_.time < s_.incline.settle_max_time) {
-      for (std::uint64_t k = 0; k < chunk; ++k) sys_.step();
-      if (sys_.time > 0.1 && mobile_kinetic_energy_per_bead() < s_.incline.settle_kinetic_energy) {
-        settled = true;
-        break;
-      }
-      if (hooks_.progress && seconds_since(last_report) > s_.run.progress_interval) {
-        last_report = Clock::now();
-        const double rate = sys_.steps / seconds_since(t0);
-        hooks_.progress({"settling", sys_.time, s_.incline.settle_max_time, rate,
-                         (s_.incline.settle_max_time - sys_.time) / sys_.dt / rate, ""});
-      }
-    }
+    const bool settled = this->settle_until(
+        s_.incline.settle_max_time, t0,
+        [&] { return mobile_kinetic_energy_per_bead() < s_.incline.settle_kinetic_energy; }, [] { return std::string(); });
     preparation_["settled"] = settled;
     preparation_["settle_time"] = sys_.time;
     preparation_["dem_settle_time"] = sys_.time - t_start;
@@ -426,18 +354,7 @@ class Incline {
       placed.push_back(x);
     }
     // Flowing beads overlapping a tracer make room.
-    std::vector<bool> drop(sys_.p.size(), false);
-    std::size_t removed = 0;
-    for (std::size_t i = 0; i < sys_.p.size(); ++i) {
-      if (sys_.p.type[i] != BeadType::flowing) continue;
-      for (const auto& y : placed) {
-        Vec dx = sys_.p.x[i] - y;
-        dx += sys_.box.minimum_image_shift(dx);
-        const double rs = rt + sys_.p.radius[i];
-        if (dx.squaredNorm() < rs * rs) { drop[i] = true; ++removed; break; }
-      }
-    }
-    sys_.p.remove(drop);
+    const std::size_t removed = this->make_room_for_tracers(placed, rt);
     std::int64_t id = 0;
     for (auto v : sys_.p.id) id = std::max(id, v);
     for (const auto& y : placed) sys_.p.add(y, rt, bead_mass<D>(s_, rt), BeadType::tracer, ++id);
@@ -455,8 +372,6 @@ class Incline {
     sys_.time = 0.0;
     sys_.steps = 0;
   }
-
-  Snapshot snapshot(std::uint64_t step) const { return make_snapshot(sys_, step); }
 };
 
 }  // namespace
@@ -509,26 +424,12 @@ void Incline<Sys>::sample() {
 template <class Sys>
 void Incline<Sys>::begin_flow() {
   tilt();
+  this->start_flow_state();
   const auto& p = sys_.p;
-  flow_ = {};
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.type[i] == BeadType::tracer) {
-      flow_.tracers.push_back(i);
-      flow_.tracer_ids.push_back(p.id[i]);
-    }
-    if (p.type[i] == BeadType::wall) {
-      ++flow_.walls;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == BeadType::wall)
       flow_.wall_cover += D == 3 ? std::numbers::pi * p.radius[i] * p.radius[i] : 2 * p.radius[i];
-    }
-    flow_.flowing += p.type[i] == BeadType::flowing;
-  }
-  flow_.seen_order = sys_.reorders;
-  flow_.samples.tracer_xyz.resize(flow_.tracers.size());
-  flow_.builds0 = sys_.rebuilds();
-  flow_.energy.begin(sys_.energy_state(), sys_.energy_dissipated());
-  sample();
-  if (steps_per(s_.run.snapshot_interval) && hooks_.snapshot) hooks_.snapshot(snapshot(0));
-  if (steps_per(s_.run.checkpoint_interval) && hooks_.checkpoint) checkpoint(0.0);
+  this->first_sample();
 }
 
 template <class Sys>
@@ -541,41 +442,7 @@ RunOutput Incline<Sys>::flow() {
   const auto& tracer_ids = flow_.tracer_ids;
 
   const std::uint64_t total = total_steps();
-  const std::uint64_t every = steps_per(s_.run.sample_interval);
-  const std::uint64_t snap_every = steps_per(s_.run.snapshot_interval);
-  const std::uint64_t check_every = hooks_.checkpoint ? steps_per(s_.run.checkpoint_interval) : 0;
-  const std::uint64_t first = flow_.step;
-  // Checkpoints come at the first sample at or after each multiple of
-  // check_every (after that step's snapshot, so a resumed run repeats none).
-  auto next_multiple = [&](std::uint64_t n) {
-    return check_every ? (n / check_every + 1) * check_every : std::numeric_limits<std::uint64_t>::max();
-  };
-  std::uint64_t next_check = next_multiple(first);
-  const double wall_before = flow_.wall_seconds;  // earlier sessions of a resumed run
-  const auto t0 = Clock::now();
-  auto last_report = t0;
-  for (std::uint64_t n = first + 1; n <= total; ++n) {
-    sys_.step();
-    if (snap_every && n % snap_every == 0 && hooks_.snapshot) hooks_.snapshot(snapshot(n));
-    if (n % every == 0) {
-      sample();
-      if (n >= next_check) {
-        flow_.step = n;
-        checkpoint(wall_before + seconds_since(t0));
-        next_check = next_multiple(n);
-      }
-    }
-    if (hooks_.progress && (n & 255) == 0 && seconds_since(last_report) > s_.run.progress_interval) {
-      last_report = Clock::now();
-      const double rate = double(n - first) / seconds_since(t0);
-      std::string detail;
-      refresh_tracers();
-      if (!tracers.empty()) detail = "tracer z = " + std::to_string(sys_.p.x[tracers[0]][D - 1]) + " m";
-      hooks_.progress({"flow", sys_.time, s_.run.duration, rate, double(total - n) / rate, detail});
-    }
-  }
-  flow_.step = std::max(first, total);
-  const double wall = wall_before + seconds_since(t0);
+  const double wall = this->run_flow("flow");
 
   // Steady flow: MSER-5 truncation of the mean-velocity series.
   const std::size_t k0 = mser_truncation(fs.mean_vx);

@@ -3,18 +3,16 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <random>
-#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
-#include "io/checkpoint.hpp"
 #include "io/input_error.hpp"
 #include "observables/energy_audit.hpp"
 #include "observables/series_analysis.hpp"
 #include "observables/tumbler_analysis.hpp"
 #include "scene/dispatch.hpp"
+#include "scene/flow_scene.hpp"
 #include "scene/hybrid_fill.hpp"
 #include "scene/planned_size.hpp"
 #include "scene/model_factory.hpp"
@@ -63,14 +61,19 @@ struct TumblerFlowState {
 };
 
 template <class Sys>
-class Tumbler {
+class Tumbler : public FlowScene<Tumbler<Sys>, Sys, TumblerFlowState<Sys::dimension>> {
+  using Base = FlowScene<Tumbler<Sys>, Sys, TumblerFlowState<Sys::dimension>>;
+  friend Base;
+  using Base::s_, Base::hooks_, Base::sys_, Base::next_id_, Base::preparation_, Base::flow_;
+  using Base::total_steps, Base::steps_per, Base::uniform, Base::refresh_tracers;
+
  public:
   static constexpr int D = Sys::dimension;
   static constexpr int vz = Dim<D>::vertical;
   using Vec = typename Sys::Vec;
   static_assert(Sys::moving_walls, "the tumbler needs a DemSystem with RotatingWalls");
 
-  Tumbler(const SceneDescription& s, const RunHooks& hooks) : s_(s), hooks_(hooks), rng_(s.run.seed) {
+  Tumbler(const SceneDescription& s, const RunHooks& hooks) : Base(s, hooks) {
     configure_contact(sys_, s);
     sys_.sort_every_builds = 20;
     d_ = s.beads.diameter;
@@ -103,77 +106,17 @@ class Tumbler {
   void begin_flow();
   RunOutput flow();
 
-  std::vector<std::byte> save() const {
-    ArchiveWriter ar;
-    CheckpointHeader h = checkpoint_header_for(s_);
-    h.flow_step = flow_.step;
-    h.flow_steps = total_steps();
-    h.flow_time = sys_.time;
-    write_checkpoint_header(ar, h);
-    ar.section("Tumbler");
-    std::ostringstream rng;
-    rng << rng_;
-    ar(rng.str(), preparation_.dump(), flow_);
-    sys_.save(ar);
-    ar.section("end");
-    return ar.take();
-  }
-
-  void restore(std::span<const std::byte> bytes) {
-    ArchiveReader ar(bytes);
-    const CheckpointHeader h = read_checkpoint_header(ar);
-    check_checkpoint_scene(s_, h, s_.source.empty() ? std::string("scene") : s_.source);
-    ar.section("Tumbler");
-    std::string rng, preparation;
-    ar(rng, preparation, flow_);
-    std::istringstream(rng) >> rng_;
-    preparation_ = nlohmann::json::parse(preparation);
-    sys_.restore(ar);
-    ar.section("end");
-    if (!ar.at_end()) throw ArchiveError("unexpected bytes after the end of the checkpoint");
-    if (flow_.step != h.flow_step || flow_.tracers.size() != flow_.tracer_ids.size() ||
-        flow_.samples.tracer_xyz.size() != flow_.tracers.size())
-      throw ArchiveError("inconsistent flow state in the checkpoint");
-    for (const auto t : flow_.tracers)
-      if (t >= sys_.p.size()) throw ArchiveError("inconsistent flow state in the checkpoint (tracer index)");
-    flow_.resumed_at.push_back(flow_.step);
-  }
-
   FlowTiming time_flow(std::uint64_t warmup, std::uint64_t steps) {
     start_rotation();
     return time_steps(sys_, warmup, steps);
   }
 
  private:
-  const SceneDescription& s_;
-  const RunHooks& hooks_;
-  std::mt19937_64 rng_;
-  Sys sys_;
+  static constexpr const char* checkpoint_section = "Tumbler";
+  template <class Self, class Ar>
+  static void archive_scene_fields(Self&, Ar&) {}
+
   double d_ = 0, R_ = 0;
-  std::int64_t next_id_ = 1;
-  nlohmann::json preparation_;
-  TumblerFlowState<D> flow_;
-
-  std::uint64_t total_steps() const { return static_cast<std::uint64_t>(std::llround(s_.run.duration / sys_.dt)); }
-  std::uint64_t steps_per(double interval) const {
-    return interval > 0 ? std::max<std::uint64_t>(1, std::llround(interval / sys_.dt)) : 0;
-  }
-  double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
-
-  void refresh_tracers() {
-    if (sys_.reorders == flow_.seen_order) return;
-    flow_.seen_order = sys_.reorders;
-    const auto& p = sys_.p;
-    for (std::size_t i = 0, k = 0; i < p.size() && k < flow_.tracers.size(); ++i)
-      if (p.type[i] == BeadType::tracer)
-        for (std::size_t t = 0; t < flow_.tracer_ids.size(); ++t)
-          if (p.id[i] == flow_.tracer_ids[t]) flow_.tracers[t] = i, ++k;
-  }
-
-  void checkpoint(double wall_seconds_now) {
-    flow_.wall_seconds = wall_seconds_now;
-    hooks_.checkpoint({save(), flow_.step, total_steps(), sys_.time});
-  }
 
   // The wall ring(s); the axis is x = z = 0.
   void make_drum() {
@@ -325,23 +268,9 @@ class Tumbler {
     sys_.walls.omega = 0.0;
     sys_.reset();
     const auto t0 = Clock::now();
-    auto last_report = t0;
-    const std::uint64_t chunk = std::max<std::uint64_t>(1, std::llround(0.01 / sys_.dt));
-    bool settled = false;
-    while (sys_.time < s_.tumbler.settle_max_time) {
-      for (std::uint64_t k = 0; k < chunk; ++k) sys_.step();
-      if (sys_.time > 0.1 && mean_speed() < s_.tumbler.settle_speed) {
-        settled = true;
-        break;
-      }
-      if (hooks_.progress && seconds_since(last_report) > s_.run.progress_interval) {
-        last_report = Clock::now();
-        const double rate = sys_.steps / seconds_since(t0);
-        hooks_.progress({"settling", sys_.time, s_.tumbler.settle_max_time, rate,
-                         (s_.tumbler.settle_max_time - sys_.time) / sys_.dt / rate,
-                         fmt::format("mean speed {:.3g} m/s", mean_speed())});
-      }
-    }
+    const bool settled = this->settle_until(
+        s_.tumbler.settle_max_time, t0, [&] { return mean_speed() < s_.tumbler.settle_speed; },
+        [&] { return fmt::format("mean speed {:.3g} m/s", mean_speed()); });
     if (const std::string problem = sys_.health_check(); !problem.empty())
       throw std::runtime_error("tumbler settling: " + problem);
     preparation_["settle_time"] = sys_.time;
@@ -397,18 +326,7 @@ class Tumbler {
       }
       placed.push_back(x);
     }
-    std::vector<bool> drop(sys_.p.size(), false);
-    std::size_t removed = 0;
-    for (std::size_t i = 0; i < sys_.p.size(); ++i) {
-      if (sys_.p.type[i] != BeadType::flowing) continue;
-      for (const auto& y : placed) {
-        Vec sep = sys_.p.x[i] - y;
-        sep += sys_.box.minimum_image_shift(sep);
-        const double rs = rt + sys_.p.radius[i];
-        if (sep.squaredNorm() < rs * rs) { drop[i] = true; ++removed; break; }
-      }
-    }
-    sys_.p.remove(drop);
+    const std::size_t removed = this->make_room_for_tracers(placed, rt);
     for (const auto& y : placed) sys_.p.add(y, rt, bead_mass<D>(s_, rt), BeadType::tracer, next_id_++);
     sys_.reset();
     preparation_["tracers_released"] = count;
@@ -419,6 +337,14 @@ class Tumbler {
   }
 
   void sample();
+  std::string progress_detail() const {
+    std::string detail = fmt::format("turn {:.2f}", sys_.time / period());
+    if (!flow_.tracers.empty()) {
+      const Vec u = sys_.p.x[flow_.tracers[0]] - sys_.walls.centre;
+      detail += fmt::format(" | tracer r/R = {:.3f}", std::hypot(u[0], u[vz]) / R_);
+    }
+    return detail;
+  }
 };
 
 template <class Sys>
@@ -495,69 +421,17 @@ void Tumbler<Sys>::sample() {
 template <class Sys>
 void Tumbler<Sys>::begin_flow() {
   start_rotation();
-  const auto& p = sys_.p;
-  flow_ = {};
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.type[i] == BeadType::tracer) {
-      flow_.tracers.push_back(i);
-      flow_.tracer_ids.push_back(p.id[i]);
-    }
-    flow_.walls += p.type[i] == BeadType::wall;
-    flow_.flowing += p.type[i] == BeadType::flowing;
-  }
-  flow_.seen_order = sys_.reorders;
-  flow_.samples.tracer_xyz.resize(flow_.tracers.size());
-  flow_.builds0 = sys_.rebuilds();
-  flow_.energy.begin(sys_.energy_state(), sys_.energy_dissipated());
+  this->start_flow_state();
   flow_.wall_work0 = sys_.walls.work;
   flow_.map = VelocityMap(R_ + d_, s_.tumbler.map_bins);
-  sample();
-  if (steps_per(s_.run.snapshot_interval) && hooks_.snapshot) hooks_.snapshot(make_snapshot(sys_, 0));
-  if (steps_per(s_.run.checkpoint_interval) && hooks_.checkpoint) checkpoint(0.0);
+  this->first_sample();
 }
 
 template <class Sys>
 RunOutput Tumbler<Sys>::flow() {
   auto& fs = flow_.samples;
-  const std::uint64_t total = total_steps();
-  const std::uint64_t every = steps_per(s_.run.sample_interval);
-  const std::uint64_t snap_every = steps_per(s_.run.snapshot_interval);
-  const std::uint64_t check_every = hooks_.checkpoint ? steps_per(s_.run.checkpoint_interval) : 0;
-  const std::uint64_t first = flow_.step;
-  auto next_multiple = [&](std::uint64_t n) {
-    return check_every ? (n / check_every + 1) * check_every : std::numeric_limits<std::uint64_t>::max();
-  };
-  std::uint64_t next_check = next_multiple(first);
-  const double wall_before = flow_.wall_seconds;
-  const auto t0 = Clock::now();
-  auto last_report = t0;
-  for (std::uint64_t n = first + 1; n <= total; ++n) {
-    sys_.step();
-    if (snap_every && n % snap_every == 0 && hooks_.snapshot) hooks_.snapshot(make_snapshot(sys_, n));
-    if (n % every == 0) {
-      sample();
-      if (n >= next_check) {
-        flow_.step = n;
-        checkpoint(wall_before + seconds_since(t0));
-        next_check = next_multiple(n);
-      }
-    }
-    if (hooks_.progress && (n & 255) == 0 && seconds_since(last_report) > s_.run.progress_interval) {
-      last_report = Clock::now();
-      const double rate = double(n - first) / seconds_since(t0);
-      std::string detail = fmt::format("turn {:.2f}", sys_.time / period());
-      refresh_tracers();
-      if (!flow_.tracers.empty()) {
-        const Vec u = sys_.p.x[flow_.tracers[0]] - sys_.walls.centre;
-        detail += fmt::format(" | tracer r/R = {:.3f}", std::hypot(u[0], u[vz]) / R_);
-      }
-      hooks_.progress({"rotation", sys_.time, s_.run.duration, rate, double(total - n) / rate, detail});
-    }
-  }
-  flow_.step = std::max(first, total);
-  const double wall = wall_before + seconds_since(t0);
+  const double wall = this->run_flow("rotation");
   const auto& p = sys_.p;
-  refresh_tracers();
 
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   const std::size_t ns = fs.t.size();
@@ -653,7 +527,7 @@ RunOutput Tumbler<Sys>::flow() {
   js["wall_beads"] = flow_.walls;
   js["tracer_count"] = flow_.tracers.size();
   js["wall_seconds"] = wall;
-  js["particle_steps_per_second"] = double(p.size()) * double(flow_.step - first) / std::max(1e-9, wall - wall_before);
+  js["particle_steps_per_second"] = double(p.size()) * double(flow_.step) / std::max(1e-9, wall);
   js["neighbour_rebuilds"] = sys_.rebuilds() - flow_.builds0;
   js["resumed_at_steps"] = flow_.resumed_at;
   js["energy"] = to_json(with_wall_work(flow_.energy.balance(sys_.energy_state(), sys_.energy_dissipated()),

@@ -1,0 +1,229 @@
+// What the scenes (incline, tumbler) share: a scene's description, hooks,
+// engine, random stream, preparation record and flow state, and what they do
+// with them alike: the settling loop, putting tracers in the bed, the flow
+// loop with its sampling, snapshot, checkpoint and progress schedule, and the
+// checkpoint archive around the engine's state.
+//
+// A scene derives from FlowScene<Scene, Sys, Flow> (CRTP) and provides
+//   static constexpr const char* checkpoint_section;  // the archive's section
+//   template <class Self, class Ar> static void archive_scene_fields(Self&, Ar&);
+//                                     // its own fields, after the random stream
+//   void sample();                    // one sample of the flow
+//   std::string progress_detail();    // the end of the flow's progress line
+// Flow holds at least step, tracers, tracer_ids, seen_order, walls, flowing,
+// builds0, wall_seconds, resumed_at, energy and samples.tracer_xyz.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <span>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/archive.hpp"
+#include "io/checkpoint.hpp"
+#include "scene/description.hpp"
+#include "scene/run_output.hpp"
+#include "scene/scene_common.hpp"
+
+namespace granseg {
+
+template <class Scene, class Sys, class Flow>
+class FlowScene {
+ public:
+  static constexpr int D = Sys::dimension;
+  using Vec = typename Sys::Vec;
+
+  // The state of the flow after `flow_.step` steps, as a checkpoint archive.
+  std::vector<std::byte> save() const {
+    ArchiveWriter ar;
+    CheckpointHeader h = checkpoint_header_for(s_);
+    h.flow_step = flow_.step;
+    h.flow_steps = total_steps();
+    h.flow_time = sys_.time;
+    write_checkpoint_header(ar, h);
+    ar.section(Scene::checkpoint_section);
+    std::ostringstream rng;
+    rng << rng_;
+    ar(rng.str());
+    Scene::archive_scene_fields(scene(), ar);
+    ar(preparation_.dump(), flow_);
+    sys_.save(ar);
+    ar.section("end");
+    return ar.take();
+  }
+
+  // Replaces prepare() + begin_flow(). Throws InputError when the checkpoint
+  // is of another scene (naming the first differing key), ArchiveError when
+  // it cannot be read.
+  void restore(std::span<const std::byte> bytes) {
+    ArchiveReader ar(bytes);
+    const CheckpointHeader h = read_checkpoint_header(ar);
+    check_checkpoint_scene(s_, h, s_.source.empty() ? std::string("scene") : s_.source);
+    ar.section(Scene::checkpoint_section);
+    std::string rng, preparation;
+    ar(rng);
+    Scene::archive_scene_fields(scene(), ar);
+    ar(preparation, flow_);
+    std::istringstream(rng) >> rng_;
+    preparation_ = nlohmann::json::parse(preparation);
+    sys_.restore(ar);
+    ar.section("end");
+    if (!ar.at_end()) throw ArchiveError("unexpected bytes after the end of the checkpoint");
+    if (flow_.step != h.flow_step || flow_.tracers.size() != flow_.tracer_ids.size() ||
+        flow_.samples.tracer_xyz.size() != flow_.tracers.size())
+      throw ArchiveError("inconsistent flow state in the checkpoint");
+    for (const auto t : flow_.tracers)
+      if (t >= sys_.p.size()) throw ArchiveError("inconsistent flow state in the checkpoint (tracer index)");
+    flow_.resumed_at.push_back(flow_.step);
+  }
+
+ protected:
+  FlowScene(const SceneDescription& s, const RunHooks& hooks) : s_(s), hooks_(hooks), rng_(s.run.seed) {}
+
+  const SceneDescription& s_;
+  const RunHooks& hooks_;
+  std::mt19937_64 rng_;
+  Sys sys_;
+  std::int64_t next_id_ = 1;
+  nlohmann::json preparation_;
+  Flow flow_;
+
+  std::uint64_t total_steps() const { return static_cast<std::uint64_t>(std::llround(s_.run.duration / sys_.dt)); }
+  std::uint64_t steps_per(double interval) const {
+    return interval > 0 ? std::max<std::uint64_t>(1, std::llround(interval / sys_.dt)) : 0;
+  }
+  double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
+
+  // Steps in chunks of 0.01 s until done() (asked from t = 0.1 s on) or
+  // until max_time, reporting as "settling". Returns whether done() came.
+  template <class Done, class Detail>
+  bool settle_until(double max_time, SceneClock::time_point t0, Done&& done, Detail&& detail) {
+    auto last_report = t0;
+    const std::uint64_t chunk = std::max<std::uint64_t>(1, std::llround(0.01 / sys_.dt));
+    while (sys_.time < max_time) {
+      for (std::uint64_t k = 0; k < chunk; ++k) sys_.step();
+      if (sys_.time > 0.1 && done()) return true;
+      if (hooks_.progress && seconds_since(last_report) > s_.run.progress_interval) {
+        last_report = SceneClock::now();
+        const double rate = sys_.steps / seconds_since(t0);
+        hooks_.progress({"settling", sys_.time, max_time, rate, (max_time - sys_.time) / sys_.dt / rate, detail()});
+      }
+    }
+    return false;
+  }
+
+  // Removes the flowing beads that overlap a tracer of radius rt to be put
+  // at one of `placed`; returns how many.
+  std::size_t make_room_for_tracers(const std::vector<Vec>& placed, double rt) {
+    std::vector<bool> drop(sys_.p.size(), false);
+    std::size_t removed = 0;
+    for (std::size_t i = 0; i < sys_.p.size(); ++i) {
+      if (sys_.p.type[i] != BeadType::flowing) continue;
+      for (const auto& y : placed) {
+        Vec sep = sys_.p.x[i] - y;
+        sep += sys_.box.minimum_image_shift(sep);
+        const double rs = rt + sys_.p.radius[i];
+        if (sep.squaredNorm() < rs * rs) { drop[i] = true; ++removed; break; }
+      }
+    }
+    sys_.p.remove(drop);
+    return removed;
+  }
+
+  // The flow state at its start: the tracers (by index and id), the bead
+  // counts, the list builds and the energy audit's reference.
+  void start_flow_state() {
+    const auto& p = sys_.p;
+    flow_ = {};
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.type[i] == BeadType::tracer) {
+        flow_.tracers.push_back(i);
+        flow_.tracer_ids.push_back(p.id[i]);
+      }
+      flow_.walls += p.type[i] == BeadType::wall;
+      flow_.flowing += p.type[i] == BeadType::flowing;
+    }
+    flow_.seen_order = sys_.reorders;
+    flow_.samples.tracer_xyz.resize(flow_.tracers.size());
+    flow_.builds0 = sys_.rebuilds();
+    flow_.energy.begin(sys_.energy_state(), sys_.energy_dissipated());
+  }
+
+  // The flow's first sample, and its snapshot and checkpoint at step 0.
+  void first_sample() {
+    scene().sample();
+    if (steps_per(s_.run.snapshot_interval) && hooks_.snapshot) hooks_.snapshot(make_snapshot(sys_, 0));
+    if (steps_per(s_.run.checkpoint_interval) && hooks_.checkpoint) checkpoint(0.0);
+  }
+
+  // Runs the flow from flow_.step to its end: a sample every sample_interval,
+  // a snapshot every snapshot_interval, a checkpoint at the first sample at
+  // or after each multiple of checkpoint_interval (after that step's
+  // snapshot, so a resumed run repeats none), progress lines as `phase`.
+  // Returns the flow's wall time, earlier sessions of a resumed run included.
+  double run_flow(std::string_view phase) {
+    const std::uint64_t total = total_steps();
+    const std::uint64_t every = steps_per(s_.run.sample_interval);
+    const std::uint64_t snap_every = steps_per(s_.run.snapshot_interval);
+    const std::uint64_t check_every = hooks_.checkpoint ? steps_per(s_.run.checkpoint_interval) : 0;
+    const std::uint64_t first = flow_.step;
+    auto next_multiple = [&](std::uint64_t n) {
+      return check_every ? (n / check_every + 1) * check_every : std::numeric_limits<std::uint64_t>::max();
+    };
+    std::uint64_t next_check = next_multiple(first);
+    const double wall_before = flow_.wall_seconds;  // earlier sessions of a resumed run
+    const auto t0 = SceneClock::now();
+    auto last_report = t0;
+    for (std::uint64_t n = first + 1; n <= total; ++n) {
+      sys_.step();
+      if (snap_every && n % snap_every == 0 && hooks_.snapshot) hooks_.snapshot(make_snapshot(sys_, n));
+      if (n % every == 0) {
+        scene().sample();
+        if (n >= next_check) {
+          flow_.step = n;
+          checkpoint(wall_before + seconds_since(t0));
+          next_check = next_multiple(n);
+        }
+      }
+      if (hooks_.progress && (n & 255) == 0 && seconds_since(last_report) > s_.run.progress_interval) {
+        last_report = SceneClock::now();
+        const double rate = double(n - first) / seconds_since(t0);
+        refresh_tracers();
+        hooks_.progress({std::string(phase), sys_.time, s_.run.duration, rate, double(total - n) / rate,
+                         scene().progress_detail()});
+      }
+    }
+    flow_.step = std::max(first, total);
+    refresh_tracers();
+    return wall_before + seconds_since(t0);
+  }
+
+  // Tracers are followed by index, re-found by id when the engine reorders beads.
+  void refresh_tracers() {
+    if (sys_.reorders == flow_.seen_order) return;
+    flow_.seen_order = sys_.reorders;
+    const auto& p = sys_.p;
+    for (std::size_t i = 0, k = 0; i < p.size() && k < flow_.tracers.size(); ++i)
+      if (p.type[i] == BeadType::tracer)
+        for (std::size_t t = 0; t < flow_.tracer_ids.size(); ++t)
+          if (p.id[i] == flow_.tracer_ids[t]) flow_.tracers[t] = i, ++k;
+  }
+
+  void checkpoint(double wall_seconds_now) {
+    flow_.wall_seconds = wall_seconds_now;
+    hooks_.checkpoint({save(), flow_.step, total_steps(), sys_.time});
+  }
+
+ private:
+  Scene& scene() { return static_cast<Scene&>(*this); }
+  const Scene& scene() const { return static_cast<const Scene&>(*this); }
+};
+
+}  // namespace granseg
