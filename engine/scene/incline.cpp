@@ -492,7 +492,6 @@ RunOutput Incline<Sys>::flow() {
     }
     const TracerMigration mig = analyse_tracer(fs.t, x, z, d_);
     depths.push_back(mig.h);
-    refresh_tracers();
     jt.push_back({{"id", tracer_ids[k]},
                   {"diameter", 2 * p.radius[tracers[k]]},
                   {"size_ratio", 2 * p.radius[tracers[k]] / d_},
