@@ -8,7 +8,8 @@
 # Series: 1 of record, 20d x 20d; 2 of record, 40d x 40d (the paper's two
 # domains); 3 not converged (open); 11 maximum at d_t/d 1.5-1.8;
 # 12 h ≈ h_max/2 for d_t/d > 6; 13 h ≈ 0.05 m at d_t/d = 8; 14 h between
-# 9 and 10.2 d for d_t/d 5-12. A series with no row is left out.
+# 9 and 10.2 d for d_t/d 5-12; 15 inside the flow from d_t/d ≈ 4; 16 h
+# saturated near the bottom from d_t/d ≈ 6. A series with no row is left out.
 #
 #   gnuplot -e "datafile='results/validation/paper/nath3d.csv'; outbase='results/validation/paper/nath3d'" report/nath3d.gp
 #
@@ -19,16 +20,16 @@ if (!exists("outbase")) outbase = 'nath3d'
 set datafile separator ','
 set datafile missing 'nan'
 
-array has[14]
-do for [s=1:14] {
+array has[16]
+do for [s=1:16] {
   stats datafile skip 1 using (column(1) == s ? 1 : 0) nooutput
   has[s] = (STATS_sum > 0)
 }
 note = (has[1] + has[2] + has[3] == 0) ? 'no run of record yet: the paper''s values only' : 'results of record'
 pick(s) = (column(1) == s ? column(2) : NaN)
 
-array style[14]
-array label[14]
+array style[16]
+array label[16]
 style[1] = "yerrorbars pt 4 ps 1.5 lc rgb '#d62728'"; label[1] = "of record, 20d x 20d"
 style[2] = "yerrorbars pt 7 ps 1.3 lc rgb '#2ca02c'"; label[2] = "of record, 40d x 40d"
 style[3] = "yerrorbars pt 6 ps 1.3 lc rgb '#7f7f7f'"; label[3] = "of record, not converged"
@@ -36,8 +37,10 @@ style[11] = "boxxyerror lc rgb '#bcbd22'"; label[11] = "paper: maximum at 1.5-1.
 style[12] = "boxxyerror lc rgb '#1f77b4'"; label[12] = "paper: h ≈ h_{max}/2 for d_t/d > 6"
 style[13] = "boxxyerror lc rgb '#9467bd'"; label[13] = "paper: h ≈ 0.05 m at d_t/d = 8"
 style[14] = "boxxyerror lc rgb '#8c564b'"; label[14] = "paper: h from 9 to 10.2 d for 5-12"
+style[15] = "boxxyerror lc rgb '#ff7f0e'"; label[15] = "paper: inside the flow from d_t/d ≈ 4"
+style[16] = "boxxyerror lc rgb '#17becf'"; label[16] = "paper: h saturated from d_t/d ≈ 6"
 cmd = "0.112 with lines dt 2 lc rgb 'black' title 'free surface h_{max} = 0.112 m (paper)'"
-do for [s in "11 12 13 14 1 2 3"] {
+do for [s in "15 16 11 12 13 14 1 2 3"] {
   k = int(s)
   if (has[k]) {
     cols = (k > 10) ? '3:5:6:7:8' : '3:4'

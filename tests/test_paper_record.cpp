@@ -297,6 +297,45 @@ BOOST_AUTO_TEST_CASE(a_recorded_incline_curve_passes_or_fails_against_the_paper)
   BOOST_TEST((run_claim(curve, "nath3d-dt8-h").status == Status::not_run));
 }
 
+BOOST_AUTO_TEST_CASE(the_incline_transition_and_saturation_ratios_are_placed_only_to_within_the_tolerance) {
+  // incline3d_thin_transition_start_ratio: 4 +- 0.5. Inside: h < h_max - d_t/2 - h_std (0.112, h_std 0.002).
+  const fs::path rec = fresh_record("nath3d-transition");
+  file_case(rec, "at-2", incline(2, 0.108));  // touching height 0.106: at the surface
+  const ClaimResult surface_only = run_claim(rec, "nath3d-transition-ratio");
+  BOOST_TEST((surface_only.status == Status::not_run), surface_only.note);
+  file_case(rec, "at-4", incline(4, 0.080));  // 0.080 < 0.112 - 0.012 - 0.002: inside
+  const ClaimResult coarse = run_claim(rec, "nath3d-transition-ratio");
+  BOOST_TEST((coarse.status == Status::not_run), coarse.note);  // between 2 and 4: one unit apart at most
+  BOOST_TEST(coarse.note.find("needs a ratio in between") != std::string::npos, coarse.note);
+  file_case(rec, "at-3", incline(3, 0.1025));  // touching 0.103, less h_std 0.101: at the surface
+  const ClaimResult placed = run_claim(rec, "nath3d-transition-ratio");
+  BOOST_TEST((placed.status == Status::pass), placed.note);
+  BOOST_TEST(placed.measured == 4.0);
+  file_case(rec, "at-3", incline(3, 0.095));  // inside from 3: one unit early
+  const ClaimResult early = run_claim(rec, "nath3d-transition-ratio");
+  BOOST_TEST((early.status == Status::fail), early.note);
+  BOOST_TEST(early.measured == 3.0);
+
+  // incline3d_thin_saturation_ratio: 6 +- 0.5; saturated: h within d = 6 mm of the lowest h of record.
+  const fs::path sat = fresh_record("nath3d-saturation");
+  file_case(sat, "at-4", incline(4, 0.080));
+  file_case(sat, "at-6", incline(6, 0.058));
+  const ClaimResult last = run_claim(sat, "nath3d-saturation-ratio");
+  BOOST_TEST((last.status == Status::not_run), last.note);  // the lowest is the largest ratio: it may still fall
+  file_case(sat, "at-8", incline(8, 0.055));
+  file_case(sat, "at-10", incline(10, 0.057));
+  const ClaimResult gap = run_claim(sat, "nath3d-saturation-ratio");
+  BOOST_TEST((gap.status == Status::not_run), gap.note);  // saturated from 6, but 4 is two units below
+  file_case(sat, "at-5", incline(5, 0.065));  // 0.065 > 0.055 + 0.006: not yet
+  const ClaimResult sat6 = run_claim(sat, "nath3d-saturation-ratio");
+  BOOST_TEST((sat6.status == Status::pass), sat6.note);
+  BOOST_TEST(sat6.measured == 6.0);
+  file_case(sat, "at-5", incline(5, 0.060));  // saturated one unit early
+  const ClaimResult sat5 = run_claim(sat, "nath3d-saturation-ratio");
+  BOOST_TEST((sat5.status == Status::fail), sat5.note);
+  BOOST_TEST(sat5.measured == 5.0);
+}
+
 BOOST_AUTO_TEST_CASE(a_damaged_record_fails_the_claims_instead_of_looking_empty) {
   const fs::path rec = fresh_record("damaged");
   write(rec / "half-filed" / "summary.json", "{}");

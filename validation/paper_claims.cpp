@@ -283,6 +283,110 @@ Measurement argmax_ratio(const Reference& ref, const Selection& s, const std::fu
   return Measurement{*ref.value, best_ratio, details};
 }
 
+// One point per size ratio of the thin-incline record (runs at the same ratio
+// averaged): h, its fluctuation h_std, the measured free surface h_max.
+struct InclinePoint {
+  double ratio = NAN, h = NAN, h_std = NAN, h_max = NAN, tracer_d = NAN, d = NAN;
+  int runs = 0;
+};
+
+std::vector<InclinePoint> incline_curve(const Selection& s) {
+  std::map<double, InclinePoint> by_ratio;
+  for (const Candidate& c : s.used) {
+    InclinePoint& p = by_ratio[std::round(c.ratio * 1e6) / 1e6];
+    const double h = num(c.tracer.value("h", nlohmann::json())), sd = num(c.tracer.value("h_std", nlohmann::json()));
+    const double hmax = num(c.run->summary.value("h_max", nlohmann::json()));
+    if (p.runs == 0) p = {c.ratio, 0, 0, 0, c.tracer_d, c.d, 0};
+    p.h += h, p.h_std += sd, p.h_max += hmax, ++p.runs;
+  }
+  std::vector<InclinePoint> out;
+  for (auto& [ratio, p] : by_ratio) {
+    p.h /= p.runs, p.h_std /= p.runs, p.h_max /= p.runs;
+    out.push_back(p);
+  }
+  return out;  // in increasing size ratio
+}
+
+// The size ratio of record that places a change of regime: `found` (a ratio
+// of `pts`) with the nearest ratio of record on its other side `neighbour`;
+// not-run unless they are within twice the tolerance of each other, so that
+// one unit of resolution cannot pass for the paper's value.
+Measurement placed_ratio(const Reference& ref, nlohmann::json details, double found, double neighbour,
+                         const std::string& what) {
+  const double resolution = 2 * ref.allowed_deviation(*ref.value);
+  details["placed_between"] = {std::min(found, neighbour), std::max(found, neighbour)};
+  if (!(std::abs(found - neighbour) <= resolution + 1e-9))
+    throw NotRun(fmt::format("{} lies between d_t/d = {:g} and {:g} of the record: it needs a ratio in between, to place "
+                             "it within {:g} (twice the tolerance); curve {}",
+                             what, std::min(found, neighbour), std::max(found, neighbour), resolution,
+                             details["curve"].dump()),
+                 details);
+  return Measurement{*ref.value, found, details};
+}
+
+// The transition from the surface to inside the flow: a tracer is inside when
+// its centre is below the height at which it would touch the free surface,
+// h_max - d_t/2, by more than its own fluctuation h_std (the rule the reference
+// asks for). Measured: the smallest ratio inside above the largest ratio at the
+// surface.
+Measurement transition_ratio(const Reference& ref, const Selection& s) {
+  nlohmann::json details = s.details(), curve = nlohmann::json::array();
+  double surface = NAN;
+  const std::vector<InclinePoint> pts = incline_curve(s);
+  std::vector<bool> inside;
+  for (const InclinePoint& p : pts) {
+    inside.push_back(p.h < p.h_max - 0.5 * p.tracer_d - p.h_std);
+    if (!inside.back()) surface = p.ratio;
+    curve.push_back({{"size_ratio", p.ratio}, {"h", p.h}, {"h_std", p.h_std}, {"h_max", p.h_max},
+                     {"touching_height", p.h_max - 0.5 * p.tracer_d}, {"inside", bool(inside.back())}});
+  }
+  details["curve"] = curve;
+  details["inside_rule"] = "h < h_max - d_t/2 - h_std (h_max the run's measured free surface, h_std the fluctuation of h)";
+  nlohmann::json out_of_order = nlohmann::json::array();
+  double first_inside = NAN;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (inside[i] && pts[i].ratio < surface) out_of_order.push_back(pts[i].ratio);
+    if (inside[i] && pts[i].ratio > surface && std::isnan(first_inside)) first_inside = pts[i].ratio;
+  }
+  details["inside_below_the_largest_at_the_surface"] = out_of_order;
+  if (std::isnan(surface))
+    throw NotRun("no ratio of record has its tracer at the surface; curve " + curve.dump(), details);
+  if (std::isnan(first_inside))
+    throw NotRun(fmt::format("no ratio of record above {:g} (the largest at the surface) has its tracer inside the flow; "
+                             "curve {}", surface, curve.dump()),
+                 details);
+  return placed_ratio(ref, details, first_inside, surface, "the transition from the surface to inside");
+}
+
+// The saturation of h near the bottom: the smallest ratio whose h is within
+// one small bead (d) of the lowest h of record. It needs a larger ratio of
+// record (else the lowest may still be falling).
+Measurement saturation_ratio(const Reference& ref, const Selection& s) {
+  nlohmann::json details = s.details(), curve = nlohmann::json::array();
+  const std::vector<InclinePoint> pts = incline_curve(s);
+  double lowest = INFINITY;
+  for (const InclinePoint& p : pts) lowest = std::min(lowest, p.h);
+  std::size_t first = pts.size();
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const bool saturated = pts[i].h <= lowest + pts[i].d;
+    if (saturated && first == pts.size()) first = i;
+    curve.push_back({{"size_ratio", pts[i].ratio}, {"h", pts[i].h}, {"h_over_d", pts[i].h / pts[i].d},
+                     {"saturated", saturated}});
+  }
+  details["curve"] = curve;
+  details["saturated_rule"] = "h within one small-bead diameter d of the lowest h of record";
+  if (first == pts.size()) throw NotRun("the record holds no converged thin-incline run", details);
+  if (first + 1 == pts.size())
+    throw NotRun(fmt::format("the first saturated ratio, {:g}, is the largest of record: a larger one must show that h "
+                             "stays there; curve {}", pts[first].ratio, curve.dump()),
+                 details);
+  if (first == 0)
+    throw NotRun(fmt::format("the smallest ratio of record, {:g}, is already saturated: a smaller one must show the "
+                             "descent; curve {}", pts[first].ratio, curve.dump()),
+                 details);
+  return placed_ratio(ref, details, pts[first].ratio, pts[first - 1].ratio, "the saturation of h");
+}
+
 // ---- the claims --------------------------------------------------------------
 
 std::vector<RecordedRun> record() { return load_record(record_dir()); }
@@ -563,6 +667,18 @@ void add_nath3d(std::vector<Claim>& out) {
                    const Selection s = select_runs({Kind::nath3d, 0, 1e9, "any size ratio"});
                    return argmax_ratio(ref, s, incline_h);
                  }});
+  out.push_back({"nath3d-transition-ratio",
+                 "thin 3D incline of record (nath3d): the smallest d_t/d whose tracer is inside the flow (centre "
+                 "below h_max - d_t/2 by more than h_std) above those at the surface is 4",
+                 "incline3d_thin_transition_start_ratio", "nath3d", [](const Reference& ref) {
+                   return transition_ratio(ref, select_runs({Kind::nath3d, 0, 1e9, "any size ratio"}));
+                 }});
+  out.push_back({"nath3d-saturation-ratio",
+                 "thin 3D incline of record (nath3d): the smallest d_t/d whose h is within one small bead of the "
+                 "lowest h (saturation near the bottom) is 6",
+                 "incline3d_thin_saturation_ratio", "nath3d", [](const Reference& ref) {
+                   return saturation_ratio(ref, select_runs({Kind::nath3d, 0, 1e9, "any size ratio"}));
+                 }});
   out.push_back({"nath3d-asymptote",
                  "thin 3D incline of record, d_t/d above 6: h/h_max (h from the sticky plane z = 0, h_max the "
                  "measured free surface) close to 1/2",
@@ -707,6 +823,8 @@ Table nath3d_table(const TierResult& r) {
   if (auto y = interval(refs, "incline3d_dt8_h")) t.rows.push_back(box_row(13, 7.85, 8.15, y->first, y->second));
   if (auto y = interval(refs, "incline3d_reverse_depth_range"))
     t.rows.push_back(box_row(14, 5, 12, y->first * kInclineD, y->second * kInclineD));
+  if (auto x = interval(refs, "incline3d_thin_transition_start_ratio")) t.rows.push_back(box_row(15, x->first, x->second, 0, kThinHmax));
+  if (auto x = interval(refs, "incline3d_thin_saturation_ratio")) t.rows.push_back(box_row(16, x->first, x->second, 0, kThinHmax));
   return t;
 }
 
