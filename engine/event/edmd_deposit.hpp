@@ -42,6 +42,7 @@
 #include "core/dim.hpp"
 #include "core/particles.hpp"
 #include "event/calendar.hpp"
+#include "event/cell_grid.hpp"
 #include "event/flight.hpp"
 #include "event/poly_roots.hpp"
 
@@ -182,36 +183,32 @@ class EdmdDeposit {
       }
     }
     const double reach = 2 * r_max * (1 + 1e-9);
+    Cell nc;
     for (int k = 0; k < D; ++k) {
       if (k == vz && floor_) {
         w_[k] = reach;
-        nc_[k] = std::max(1, static_cast<int>(std::ceil(top / reach)));
+        nc[k] = std::max(1, static_cast<int>(std::ceil(top / reach)));
         lo_[k] = 0;
         continue;
       }
       if (!periodic_[k]) {  // over the bounding box, cells at least `reach` wide
         const double span = n ? span_hi[k] - span_lo[k] : 0.0;
-        nc_[k] = span >= reach ? static_cast<int>(std::floor(span / reach)) : 1;
-        w_[k] = span > 0 ? span / nc_[k] : 1.0;
+        nc[k] = span >= reach ? static_cast<int>(std::floor(span / reach)) : 1;
+        w_[k] = span > 0 ? span / nc[k] : 1.0;
         lo_[k] = n ? span_lo[k] : 0.0;
         continue;
       }
       const double fit = std::floor(box.length(k) / reach);
       if (!(fit >= 3)) throw std::invalid_argument("EdmdDeposit: x (y) must span at least 3 largest diameters");
-      nc_[k] = static_cast<int>(fit);
-      w_[k] = box.length(k) / nc_[k];
+      nc[k] = static_cast<int>(fit);
+      w_[k] = box.length(k) / nc[k];
       lo_[k] = box.lo[k];
     }
-    std::size_t cells = 1;
-    for (int k = 0; k < D; ++k) cells *= nc_[k];
-    head_.assign(cells, -1);
-    next_.assign(n, -1);
-    prev_.assign(n, -1);
-    cell_.resize(n);
+    lists_.reset(nc, n);
     for (std::size_t i = 0; i < n; ++i) {
-      for (int k = 0; k < D; ++k)
-        cell_[i][k] = std::clamp(static_cast<int>((beads_[i].x[k] - lo_[k]) / w_[k]), 0, nc_[k] - 1);
-      link(static_cast<std::int32_t>(i));
+      Cell c;
+      for (int k = 0; k < D; ++k) c[k] = std::clamp(static_cast<int>((beads_[i].x[k] - lo_[k]) / w_[k]), 0, nc[k] - 1);
+      lists_.insert(static_cast<std::int32_t>(i), c);
     }
     calendar_.reset(n);
     for (std::uint32_t i = 0; i < n; ++i)
@@ -271,7 +268,7 @@ class EdmdDeposit {
     for (std::size_t i = 0; i < size(); ++i) {
       const Vec xi = position(i);
       if (floor_) gap = std::min(gap, xi[vz] - beads_[i].r);
-      for_cells(cell_[i], -1, 0, [&](std::int32_t j, const Vec& shift) {
+      for_cells(lists_.cell(i), -1, 0, [&](std::int32_t j, const Vec& shift) {
         if (static_cast<std::size_t>(j) <= i || (fixed_[i] && fixed_[j])) return;
         gap = std::min(gap, (position(j) + shift - xi).norm() - beads_[i].r - beads_[j].r);
       });
@@ -325,28 +322,9 @@ class EdmdDeposit {
   // The cell grid: periodic across, or bounded with open edge layers (each
   // holds everything beyond it); along z bounded by the floor below (or open)
   // and open above (the top layer holds everything higher).
-  Cell nc_{};
+  CellLists<D> lists_;
   std::array<double, D> w_{}, lo_{};
-  std::vector<std::int32_t> head_, next_, prev_;
-  std::vector<Cell> cell_;
 
-  std::size_t index(const Cell& c) const {
-    std::size_t idx = c[D - 1];
-    for (int k = D - 2; k >= 0; --k) idx = idx * nc_[k] + c[k];
-    return idx;
-  }
-  void link(std::int32_t i) {
-    const std::size_t c = index(cell_[i]);
-    prev_[i] = -1;
-    next_[i] = head_[c];
-    if (head_[c] >= 0) prev_[head_[c]] = i;
-    head_[c] = i;
-  }
-  void unlink(std::int32_t i) {
-    if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
-    else head_[index(cell_[i])] = next_[i];
-    if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
-  }
   // f(j, shift) for the beads of the cells around c (as CellGrid::for_cells);
   // no cells below the bottom layer, above the top layer or beyond the edge
   // layers of a non-periodic axis.
@@ -356,13 +334,13 @@ class EdmdDeposit {
     for (int k = 0; k < D; ++k) lo[k] = -1, hi[k] = 1;
     if (fixed >= 0) lo[fixed] = hi[fixed] = layer;
     lo[vz] = std::max(lo[vz], -c[vz]);
-    hi[vz] = std::min(hi[vz], nc_[vz] - 1 - c[vz]);
+    hi[vz] = std::min(hi[vz], lists_.count(vz) - 1 - c[vz]);
     if (lo[vz] > hi[vz]) return;
     if (bounded_across_)
       for (int k = 0; k < D; ++k) {
         if (k == vz || periodic_[k]) continue;
         lo[k] = std::max(lo[k], -c[k]);
-        hi[k] = std::min(hi[k], nc_[k] - 1 - c[k]);
+        hi[k] = std::min(hi[k], lists_.count(k) - 1 - c[k]);
         if (lo[k] > hi[k]) return;
       }
     Cell o = lo;
@@ -372,10 +350,10 @@ class EdmdDeposit {
       for (int k = 0; k < D; ++k) {
         n[k] = c[k] + o[k];
         if (k == vz) continue;
-        if (n[k] < 0) n[k] += nc_[k], shift[k] = -box_.length(k);
-        else if (n[k] >= nc_[k]) n[k] -= nc_[k], shift[k] = box_.length(k);
+        if (n[k] < 0) n[k] += lists_.count(k), shift[k] = -box_.length(k);
+        else if (n[k] >= lists_.count(k)) n[k] -= lists_.count(k), shift[k] = box_.length(k);
       }
-      for (std::int32_t j = head_[index(n)]; j >= 0; j = next_[j]) f(j, shift);
+      lists_.for_cell(n, [&](std::int32_t j) { f(j, shift); });
       int k = 0;
       while (k < D && o[k] == hi[k]) o[k] = lo[k], ++k;
       if (k == D) break;
@@ -406,7 +384,7 @@ class EdmdDeposit {
     const Vec a = -0.5 * g_;
     std::uint32_t partner = 0;
     bool found = false;
-    for_cells(cell_[i], fixed, layer, [&](std::int32_t j, const Vec& shift) {
+    for_cells(lists_.cell(i), fixed, layer, [&](std::int32_t j, const Vec& shift) {
       if (static_cast<std::uint32_t>(j) == i) return;
       const Bead& bj = beads_[j];
       double s;
@@ -432,14 +410,15 @@ class EdmdDeposit {
     const Bead& b = beads_[i];
     Prediction& P = pred_[i];
     double best = EventCalendar::never;
+    const Cell& ci = lists_.cell(i);
     for (int k = 0; k < D; ++k) {
-      const double lo = lo_[k] + cell_[i][k] * w_[k], hi = lo + w_[k];
+      const double lo = lo_[k] + ci[k] * w_[k], hi = lo + w_[k];
       double up, down;
       int down_axis = k;
       if (k == vz) {
-        up = cell_[i][k] + 1 < nc_[k] ? flight::first_exit_time(0.5 * g_[k], b.v[k], b.x[k] - hi)
-                                      : EventCalendar::never;
-        if (cell_[i][k] > 0) {
+        up = ci[k] + 1 < lists_.count(k) ? flight::first_exit_time(0.5 * g_[k], b.v[k], b.x[k] - hi)
+                                         : EventCalendar::never;
+        if (ci[k] > 0) {
           down = flight::first_exit_time(-0.5 * g_[k], -b.v[k], lo - b.x[k]);
         } else if (floor_) {
           down = floor_time(b);
@@ -450,9 +429,9 @@ class EdmdDeposit {
       } else {
         // A non-periodic axis's edge layers are open: no crossing out of them.
         const bool wraps = periodic_[k];
-        up = b.v[k] > 0 && (wraps || cell_[i][k] + 1 < nc_[k]) ? std::max(0.0, (hi - b.x[k]) / b.v[k])
+        up = b.v[k] > 0 && (wraps || ci[k] + 1 < lists_.count(k)) ? std::max(0.0, (hi - b.x[k]) / b.v[k])
                                                                  : EventCalendar::never;
-        down = b.v[k] < 0 && (wraps || cell_[i][k] > 0) ? std::max(0.0, (lo - b.x[k]) / b.v[k])
+        down = b.v[k] < 0 && (wraps || ci[k] > 0) ? std::max(0.0, (lo - b.x[k]) / b.v[k])
                                                           : EventCalendar::never;
       }
       if (up < best) best = up, P.axis = k, P.dir = 1;
@@ -490,14 +469,12 @@ class EdmdDeposit {
     advance(i);
     Prediction& P = pred_[i];
     const int k = P.axis, dir = P.dir;
-    unlink(static_cast<std::int32_t>(i));
-    int& c = cell_[i][k];
-    c += dir;
+    int c = lists_.cell(i)[k] + dir;
     if (periodic_[k]) {
-      if (c < 0) c = nc_[k] - 1, beads_[i].x[k] += box_.length(k), --image_[i][k];
-      else if (c >= nc_[k]) c = 0, beads_[i].x[k] -= box_.length(k), ++image_[i][k];
+      if (c < 0) c = lists_.count(k) - 1, beads_[i].x[k] += box_.length(k), --image_[i][k];
+      else if (c >= lists_.count(k)) c = 0, beads_[i].x[k] -= box_.length(k), ++image_[i][k];
     }
-    link(static_cast<std::int32_t>(i));
+    lists_.set_axis(static_cast<std::int32_t>(i), k, c);
     ++counters_.cell_crossings;
     if (P.collision < EventCalendar::never && counter_[P.partner] == P.partner_counter) search(i, k, dir);
     else {
@@ -520,7 +497,7 @@ class EdmdDeposit {
     calendar_.schedule(i, EventCalendar::never);
     // Its falling neighbours learn of their contacts with it now.
     const Vec a = -0.5 * g_;
-    for_cells(cell_[i], -1, 0, [&](std::int32_t j, const Vec& shift) {
+    for_cells(lists_.cell(i), -1, 0, [&](std::int32_t j, const Vec& shift) {
       if (fixed_[j]) return;
       const Bead& bj = beads_[j];
       Prediction& Q = pred_[j];
