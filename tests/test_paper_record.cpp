@@ -307,6 +307,11 @@ BOOST_AUTO_TEST_CASE(the_incline_transition_and_saturation_ratios_are_placed_onl
   const ClaimResult coarse = run_claim(rec, "nath3d-transition-ratio");
   BOOST_TEST((coarse.status == Status::not_run), coarse.note);  // between 2 and 4: one unit apart at most
   BOOST_TEST(coarse.note.find("needs a ratio in between") != std::string::npos, coarse.note);
+  file_case(rec, "at-3-drifting", incline(3, 0.1025, false));  // not converged: left out, and the note says so
+  const ClaimResult drifting = run_claim(rec, "nath3d-transition-ratio");
+  BOOST_TEST((drifting.status == Status::not_run), drifting.note);
+  BOOST_TEST(drifting.note.find("left out at-3-drifting: the tracer had not converged") != std::string::npos, drifting.note);
+  fs::remove_all(rec / "at-3-drifting");
   file_case(rec, "at-3", incline(3, 0.1025));  // touching 0.103, less h_std 0.101: at the surface
   const ClaimResult placed = run_claim(rec, "nath3d-transition-ratio");
   BOOST_TEST((placed.status == Status::pass), placed.note);

@@ -311,15 +311,23 @@ std::vector<InclinePoint> incline_curve(const Selection& s) {
 // of `pts`) with the nearest ratio of record on its other side `neighbour`;
 // not-run unless they are within twice the tolerance of each other, so that
 // one unit of resolution cannot pass for the paper's value.
+// "; left out NAME: why" for each run of the kind a claim could not use.
+std::string left_out_words(const nlohmann::json& details) {
+  std::string words;
+  for (const auto& l : details.value("left_out", nlohmann::json::array()))
+    words += fmt::format("; left out {}: {}", l["name"].get<std::string>(), l["reason"].get<std::string>());
+  return words;
+}
+
 Measurement placed_ratio(const Reference& ref, nlohmann::json details, double found, double neighbour,
                          const std::string& what) {
   const double resolution = 2 * ref.allowed_deviation(*ref.value);
   details["placed_between"] = {std::min(found, neighbour), std::max(found, neighbour)};
   if (!(std::abs(found - neighbour) <= resolution + 1e-9))
     throw NotRun(fmt::format("{} lies between d_t/d = {:g} and {:g} of the record: it needs a ratio in between, to place "
-                             "it within {:g} (twice the tolerance); curve {}",
+                             "it within {:g} (twice the tolerance){}; curve {}",
                              what, std::min(found, neighbour), std::max(found, neighbour), resolution,
-                             details["curve"].dump()),
+                             left_out_words(details), details["curve"].dump()),
                  details);
   return Measurement{*ref.value, found, details};
 }
@@ -378,7 +386,7 @@ Measurement saturation_ratio(const Reference& ref, const Selection& s) {
   if (first == pts.size()) throw NotRun("the record holds no converged thin-incline run", details);
   if (first + 1 == pts.size())
     throw NotRun(fmt::format("the first saturated ratio, {:g}, is the largest of record: a larger one must show that h "
-                             "stays there; curve {}", pts[first].ratio, curve.dump()),
+                             "stays there{}; curve {}", pts[first].ratio, left_out_words(details), curve.dump()),
                  details);
   if (first == 0)
     throw NotRun(fmt::format("the smallest ratio of record, {:g}, is already saturated: a smaller one must show the "
