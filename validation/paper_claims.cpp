@@ -116,6 +116,14 @@ struct Filter {
   std::function<std::string(const Candidate&)> extra = {};  // another reason to leave a run out
 };
 
+// "; left out NAME: why" for each run of the kind a claim could not use.
+std::string left_out_words(const nlohmann::json& details) {
+  std::string words;
+  for (const auto& l : details.value("left_out", nlohmann::json::array()))
+    words += fmt::format("; left out {}: {}", l["name"].get<std::string>(), l["reason"].get<std::string>());
+  return words;
+}
+
 // Runs of the record (record_dir()) a claim uses; NotRun when there are none.
 Selection select_runs(const Filter& f) {
   Selection s;
@@ -146,10 +154,9 @@ Selection select_runs(const Filter& f) {
     s.of_record.push_back(r.origin());
   }
   if (s.used.empty()) {
-    std::string why = fmt::format("the record ({}) holds no {} run with {}", record_dir(), kind_words(f.kind), f.range_words);
-    for (const auto& l : s.left_out)
-      why += fmt::format("; left out {}: {}", l["name"].get<std::string>(), l["reason"].get<std::string>());
-    throw NotRun(why + " (file a finished paper-scale run with granseg record)", s.details());
+    const std::string why =
+        fmt::format("the record ({}) holds no {} run with {}", record_dir(), kind_words(f.kind), f.range_words);
+    throw NotRun(why + left_out_words(s.details()) + " (file a finished paper-scale run with granseg record)", s.details());
   }
   return s;
 }
@@ -311,14 +318,6 @@ std::vector<InclinePoint> incline_curve(const Selection& s) {
 // of `pts`) with the nearest ratio of record on its other side `neighbour`;
 // not-run unless they are within twice the tolerance of each other, so that
 // one unit of resolution cannot pass for the paper's value.
-// "; left out NAME: why" for each run of the kind a claim could not use.
-std::string left_out_words(const nlohmann::json& details) {
-  std::string words;
-  for (const auto& l : details.value("left_out", nlohmann::json::array()))
-    words += fmt::format("; left out {}: {}", l["name"].get<std::string>(), l["reason"].get<std::string>());
-  return words;
-}
-
 Measurement placed_ratio(const Reference& ref, nlohmann::json details, double found, double neighbour,
                          const std::string& what) {
   const double resolution = 2 * ref.allowed_deviation(*ref.value);
