@@ -301,8 +301,12 @@ BOOST_AUTO_TEST_CASE(the_incline_transition_and_saturation_ratios_are_placed_onl
   // incline3d_thin_transition_start_ratio: 4 +- 0.5. Inside: h < h_max - d_t/2 - h_std (0.112, h_std 0.002).
   const fs::path rec = fresh_record("nath3d-transition");
   file_case(rec, "at-2", incline(2, 0.108));  // touching height 0.106: at the surface
+  file_case(rec, "at-4-drifting", incline(4, 0.080, false));  // inside, but left out: the note says why
   const ClaimResult surface_only = run_claim(rec, "nath3d-transition-ratio");
   BOOST_TEST((surface_only.status == Status::not_run), surface_only.note);
+  BOOST_TEST(surface_only.note.find("left out at-4-drifting: the tracer had not converged") != std::string::npos,
+             surface_only.note);
+  fs::remove_all(rec / "at-4-drifting");
   file_case(rec, "at-4", incline(4, 0.080));  // 0.080 < 0.112 - 0.012 - 0.002: inside
   const ClaimResult coarse = run_claim(rec, "nath3d-transition-ratio");
   BOOST_TEST((coarse.status == Status::not_run), coarse.note);  // between 2 and 4: one unit apart at most

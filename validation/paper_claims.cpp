@@ -357,10 +357,11 @@ Measurement transition_ratio(const Reference& ref, const Selection& s) {
   }
   details["inside_below_the_largest_at_the_surface"] = out_of_order;
   if (std::isnan(surface))
-    throw NotRun("no ratio of record has its tracer at the surface; curve " + curve.dump(), details);
+    throw NotRun("no ratio of record has its tracer at the surface" + left_out_words(details) + "; curve " + curve.dump(),
+                 details);
   if (std::isnan(first_inside))
-    throw NotRun(fmt::format("no ratio of record above {:g} (the largest at the surface) has its tracer inside the flow; "
-                             "curve {}", surface, curve.dump()),
+    throw NotRun(fmt::format("no ratio of record above {:g} (the largest at the surface) has its tracer inside the flow"
+                             "{}; curve {}", surface, left_out_words(details), curve.dump()),
                  details);
   return placed_ratio(ref, details, first_inside, surface, "the transition from the surface to inside");
 }
@@ -389,7 +390,7 @@ Measurement saturation_ratio(const Reference& ref, const Selection& s) {
                  details);
   if (first == 0)
     throw NotRun(fmt::format("the smallest ratio of record, {:g}, is already saturated: a smaller one must show the "
-                             "descent; curve {}", pts[first].ratio, curve.dump()),
+                             "descent{}; curve {}", pts[first].ratio, left_out_words(details), curve.dump()),
                  details);
   return placed_ratio(ref, details, pts[first].ratio, pts[first - 1].ratio, "the saturation of h");
 }
