@@ -10,7 +10,8 @@
 // also a checkpoint that cannot be resumed), 3 stopped by the testing option
 // --stop-after-steps, 1 any other failure. A failed run leaves no results
 // directory behind, except DIR.partial when it holds a checkpoint (to be
-// continued with --resume).
+// continued with --resume). A finished run is extended with --resume and a
+// longer run.duration.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -78,15 +79,34 @@ nlohmann::json provenance(const SceneDescription& scene) {
 
 // Results go to DIR.partial and are renamed to DIR only once complete. A
 // DIR.partial left by an interrupted run is continued with --resume (when it
-// holds a checkpoint), discarded with --overwrite, and otherwise refused.
+// holds a checkpoint), discarded with --overwrite, and otherwise refused. A
+// finished run keeps its end state as DIR/final_checkpoint.bin: --resume with
+// a longer run.duration extends it, in a copy (DIR.partial), so that DIR
+// stays whole until the longer run has finished.
 class ResultsDir {
  public:
-  ResultsDir(const std::string& dir, bool overwrite, bool resume)
+  static constexpr const char* final_checkpoint_name = "final_checkpoint.bin";
+
+  // can_extend(final checkpoint path) throws when the finished run in DIR
+  // cannot be extended to the scene given now.
+  template <class CanExtend>
+  ResultsDir(const std::string& dir, bool overwrite, bool resume, CanExtend&& can_extend)
       : final_(dir), partial_(dir + ".partial"), checkpoint_((fs::path(partial_) / "checkpoint.bin").string()) {
-    if (fs::exists(final_) && !overwrite)
-      throw InputError("--out", "",
-                       "results directory '" + dir + "' exists" + (resume ? " (that run finished)" : "") +
-                           "; use --overwrite to replace it");
+    const fs::path final_checkpoint = fs::path(final_) / final_checkpoint_name;
+    if (fs::exists(final_) && !overwrite) {
+      if (!resume || !fs::exists(final_checkpoint))
+        throw InputError("--out", "",
+                         "results directory '" + dir + "' exists" +
+                             (resume ? " (that run finished and kept no final checkpoint to extend it from)" : "") +
+                             "; use --overwrite to replace it");
+      extending_ = resuming_ = true;
+      if (fs::exists(checkpoint_)) return;  // an extension, interrupted: go on with it
+      can_extend(final_checkpoint.string());
+      fs::remove_all(partial_);
+      fs::copy(final_, partial_, fs::copy_options::recursive);
+      fs::rename(fs::path(partial_) / final_checkpoint_name, checkpoint_);  // from here on, a resumable run
+      return;
+    }
     if (fs::exists(partial_)) {
       if (resume && fs::exists(checkpoint_)) {
         resuming_ = true;
@@ -115,10 +135,11 @@ class ResultsDir {
     fs::remove_all(partial_, ec);
   }
   bool resuming() const { return resuming_; }
+  bool extending() const { return extending_; }
   const std::string& checkpoint_path() const { return checkpoint_; }
   std::string path(const std::string& name) const { return (fs::path(partial_) / name).string(); }
   void commit() {
-    fs::remove(checkpoint_);  // the results are complete: nothing left to resume
+    if (fs::exists(checkpoint_)) fs::rename(checkpoint_, path(final_checkpoint_name));  // the end state
     fs::remove(checkpoint_ + ".tmp");
     fs::remove_all(final_);
     fs::rename(partial_, final_);
@@ -128,6 +149,7 @@ class ResultsDir {
  private:
   std::string final_, partial_, checkpoint_;
   bool resuming_ = false;
+  bool extending_ = false;
   bool committed_ = false;
 };
 
@@ -152,7 +174,15 @@ nlohmann::json pvd_entries_json(const PvdCollection& pvd) {
 int run_command(const std::string& scene_path, const std::string& out_dir, const std::vector<std::string>& sets,
                 const RunOptions& options) {
   const SceneDescription scene = load_scene(scene_path, sets);
-  ResultsDir dir(out_dir, options.overwrite, options.resume);
+  ResultsDir dir(out_dir, options.overwrite, options.resume, [&](const std::string& final_checkpoint) {
+    const CheckpointHeader done = read_checkpoint_file(final_checkpoint).header;
+    check_checkpoint_scene(scene, done, scene_path);
+    if (std::llround(scene.run.duration / scene.time_step()) == static_cast<long long>(done.flow_step))
+      throw InputError(scene_path, "run.duration",
+                       fmt::format("is {} s, the duration the run in '{}' finished at: to extend it, give a longer "
+                                   "one (--set run.duration=...)",
+                                   scene.run.duration, out_dir));
+  });
   const auto t0 = std::chrono::steady_clock::now();
   nlohmann::json summary;
   if (scene.type == SceneType::binary_collision) {
@@ -183,8 +213,9 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
           if (std::find(kept.begin(), kept.end(), name) == kept.end()) fs::remove(f.path());
         }
       if (!kept.empty()) pvd.write();
-      std::cerr << fmt::format("granseg: resuming {} at flow step {} of {} (t = {:.6g} s)\n", dir.checkpoint_path(),
-                               resume.header.flow_step, resume.header.flow_steps, resume.header.flow_time);
+      std::cerr << fmt::format("granseg: {} {} at flow step {} (t = {:.6g} s) to {:.6g} s\n",
+                               dir.extending() ? "extending" : "resuming", dir.checkpoint_path(),
+                               resume.header.flow_step, resume.header.flow_time, scene.run.duration);
     }
     const auto maybe_stop = [&](std::uint64_t step) {
       if (options.stop_after_steps && step >= options.stop_after_steps) throw StopRequested{step};
@@ -446,7 +477,8 @@ int main(int argc, char** argv) {
                 "replace an existing results directory, or discard an interrupted run's DIR.partial");
   run->add_flag("--resume", run_options.resume,
                 "continue the interrupted run in DIR.partial from its last checkpoint (give the same scene file and "
-                "--set options: a different scene is refused, naming the key); with no checkpoint there, start over");
+                "--set options: a different scene is refused, naming the key); with no checkpoint there, start over. "
+                "With a finished run in DIR and a longer run.duration, extend it from its final checkpoint");
   run->add_option("--stop-after-steps", run_options.stop_after_steps,
                   "testing: stop with exit status 3, like a kill, at the first snapshot or checkpoint at or after "
                   "flow step N")
@@ -454,8 +486,10 @@ int main(int argc, char** argv) {
   run->footer(
       "An interrupted incline or tumbler run leaves DIR.partial with its last checkpoint (scene key "
       "run.checkpoint_interval); run the same command again with --resume to continue it: the results are "
-      "those of an uninterrupted run. Exit status: 0 done; 2 bad input, or a checkpoint that cannot be "
-      "resumed; 1 other failure.");
+      "those of an uninterrupted run. A finished run keeps its end state as DIR/final_checkpoint.bin: the same "
+      "command with --resume --set run.duration=LONGER extends it (DIR is replaced once the longer run has "
+      "finished), with the results of a run given the longer duration from the start. Exit status: 0 done; 2 "
+      "bad input, or a checkpoint that cannot be resumed; 1 other failure.");
 
   auto* prepare = app.add_subcommand("prepare", "build a scene's initial state and write it as LAMMPS data");
   prepare->add_option("scene", scene_path, "scene file (TOML)")->required();

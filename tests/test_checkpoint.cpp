@@ -307,9 +307,6 @@ BOOST_AUTO_TEST_CASE(resume_with_another_scene_is_refused) {
   other.slope_deg = 26;
   BOOST_TEST(refused_key(other) == "scene.slope_deg");
   other = s;
-  other.run.duration = 0.08;
-  BOOST_TEST(refused_key(other) == "run.duration");
-  other = s;
   other.contact.restitution = 0.8;
   other.run.seed = 9;
   BOOST_TEST(refused_key(other) == "contact.restitution");  // the first in schema order
@@ -317,6 +314,42 @@ BOOST_AUTO_TEST_CASE(resume_with_another_scene_is_refused) {
   other = s;
   other.dimension = 3;
   BOOST_TEST(refused_key(other) == "scene.dimension");
+}
+
+// A finished run keeps its end state; resumed with a longer run.duration it
+// gives, bitwise, the run that had the longer duration from the start. One
+// that would end before the checkpoint is refused, naming run.duration.
+BOOST_AUTO_TEST_CASE(finished_incline_extends_to_the_longer_run) {
+  SceneDescription s = checkpointed_bed<2>();
+  s.run.duration = 0.07;  // not a multiple of the checkpoint interval: the end needs its own checkpoint
+  SceneDescription longer = s;
+  longer.run.duration = 0.11;
+  const RunOutput straight = run_incline(longer, {});
+
+  std::vector<Checkpoint> checkpoints;
+  RunHooks hooks;
+  hooks.checkpoint = [&](const Checkpoint& c) { checkpoints.push_back(c); };
+  const RunOutput finished = run_incline(s, hooks);
+  BOOST_REQUIRE(checkpoints.size() == 5u);  // at 0, 0.02, 0.04, 0.06 s and at the end
+  const Checkpoint& end = checkpoints.back();
+  BOOST_TEST(end.step == std::uint64_t(std::llround(s.run.duration / s.time_step())));
+  BOOST_TEST(!identical_tables(finished, straight));
+
+  const RunOutput extended = run_incline(longer, {}, end.state);
+  BOOST_TEST(comparable(extended.summary) == comparable(straight.summary));
+  BOOST_TEST(identical_tables(extended, straight));
+  BOOST_TEST(extended.summary["resumed_at_steps"] == nlohmann::json::array({end.step}));
+
+  SceneDescription shorter = s;
+  shorter.run.duration = 0.05;
+  BOOST_CHECK_EXCEPTION(run_incline(shorter, {}, end.state), InputError, [](const InputError& e) {
+    BOOST_TEST_MESSAGE(e.what());
+    return e.key == "run.duration";
+  });
+  // Shorter, but not before a mid-flow checkpoint: a run interrupted early may still be given a shorter end.
+  shorter.run.duration = 0.045;
+  const RunOutput cut = run_incline(shorter, {}, checkpoints[2].state);
+  BOOST_TEST(cut.summary["steps"] == std::uint64_t(std::llround(0.045 / s.time_step())));
 }
 
 BOOST_AUTO_TEST_CASE(checkpoint_files_detect_damage) {

@@ -179,7 +179,8 @@ BOOST_AUTO_TEST_CASE(killed_run_resumes_to_the_uninterrupted_results) {
   for (const auto& p : {straight, resumed, partial}) fs::remove_all(p);
   const auto r0 = granseg(args + straight.string());
   BOOST_REQUIRE_MESSAGE(r0.status == 0, r0.output);
-  BOOST_TEST(!fs::exists(straight / "checkpoint.bin"));  // a finished run has nothing to resume
+  BOOST_TEST(!fs::exists(straight / "checkpoint.bin"));  // a finished run has nothing to resume...
+  BOOST_TEST(fs::exists(straight / "final_checkpoint.bin"));  // ...but keeps its end, to be extended
 
   // "Killed" at the snapshot of step 12500, after the checkpoint of step 10000.
   const auto r1 = granseg(args + resumed.string() + " --stop-after-steps 11000");
@@ -214,6 +215,55 @@ BOOST_AUTO_TEST_CASE(killed_run_resumes_to_the_uninterrupted_results) {
   std::size_t snapshots = 0;
   for ([[maybe_unused]] const auto& f : fs::directory_iterator(resumed / "snapshots")) ++snapshots;
   BOOST_TEST(snapshots == 3u);
+}
+
+// A finished run is extended by --resume with a longer run.duration, to the
+// results of the longer run; its results directory stays whole until then.
+BOOST_AUTO_TEST_CASE(finished_run_extends_with_a_longer_duration) {
+  const fs::path scene = write_file("extend.toml", tiny_incline);
+  // 0.05 s = 25000 flow steps; checkpoints every 10000 and at the end.
+  const std::string args = "run " + scene.string() + " --set run.checkpoint_interval=0.02 --out ";
+  const fs::path straight = work / "straight_longer", extended = work / "extended";
+  const fs::path partial = extended.string() + ".partial";
+  for (const auto& p : {straight, extended, partial}) fs::remove_all(p);
+  const auto r0 = granseg(args + straight.string() + " --set run.duration=0.07");
+  BOOST_REQUIRE_MESSAGE(r0.status == 0, r0.output);
+  const auto r1 = granseg(args + extended.string());
+  BOOST_REQUIRE_MESSAGE(r1.status == 0, r1.output);
+  BOOST_REQUIRE(fs::exists(extended / "final_checkpoint.bin"));
+  const std::string short_summary = read_text(extended / "summary.json");
+
+  // The same duration, or a shorter one, is nothing to extend: refused, the run left as it was.
+  for (const char* duration : {"", " --set run.duration=0.03"}) {
+    const auto r = granseg(args + extended.string() + " --resume" + duration);
+    BOOST_TEST(r.status == 2, r.output);
+    BOOST_TEST(mentions(r.output, "run.duration"));
+    BOOST_TEST(!fs::exists(partial));
+    BOOST_TEST((read_text(extended / "summary.json") == short_summary));
+  }
+  // Another scene is refused as on any resume.
+  const auto r2 = granseg(args + extended.string() + " --resume --set run.duration=0.07 --set scene.slope_deg=23");
+  BOOST_TEST(r2.status == 2, r2.output);
+  BOOST_TEST(mentions(r2.output, "scene.slope_deg"));
+  BOOST_TEST(!fs::exists(partial));
+
+  // "Killed" at the extension's end checkpoint (step 35000), before its results are written:
+  // the finished run is still there, whole, and the extension goes on with --resume.
+  const std::string longer = " --resume --set run.duration=0.07";
+  const auto r3 = granseg(args + extended.string() + longer + " --stop-after-steps 31000");
+  BOOST_TEST(r3.status == 3, r3.output);
+  BOOST_TEST(mentions(r3.output, "extending"));
+  BOOST_TEST((read_text(extended / "summary.json") == short_summary));
+  BOOST_TEST(fs::exists(partial / "checkpoint.bin"));
+  const auto r4 = granseg(args + extended.string() + longer);
+  BOOST_REQUIRE_MESSAGE(r4.status == 0, r4.output);
+  BOOST_TEST(!fs::exists(partial));
+  BOOST_TEST(fs::exists(extended / "final_checkpoint.bin"));
+  BOOST_TEST(comparable_summary(extended) == comparable_summary(straight));
+  const auto js = nlohmann::json::parse(std::ifstream(extended / "summary.json"));
+  BOOST_TEST(js["resumed_at_steps"] == nlohmann::json::array({25000, 35000}));
+  for (const char* file : {"tracers.csv", "profiles.csv", "flow.csv", "snapshots.pvd", "snapshots/state_000002.vtp"})
+    BOOST_TEST((read_text(extended / file) == read_text(straight / file)), file);
 }
 
 BOOST_AUTO_TEST_CASE(damaged_checkpoints_are_refused) {

@@ -144,11 +144,21 @@ void check_checkpoint_scene(const SceneDescription& scene, const CheckpointHeade
   } catch (const nlohmann::json::exception&) {
     throw InputError(source, "", "the checkpoint's scene is not valid JSON (the checkpoint is corrupt)");
   }
-  if (auto d = first_scene_difference(resolved_scene_json(scene), stored))
+  // run.duration may grow: nothing before a run's end depends on it, so a
+  // longer run is the shorter one continued (a finished run is extended so).
+  nlohmann::json here = resolved_scene_json(scene);
+  if (const nlohmann::json* d = lookup(stored, "run", "duration")) here["run"]["duration"] = *d;
+  if (auto d = first_scene_difference(here, stored))
     throw InputError(source, d->key,
                      fmt::format("is {} here but {} in the checkpoint; a resumed run must have the scene it was "
                                  "started with (same scene file, same --set options)",
                                  d->here, d->checkpoint));
+  const auto steps_here = static_cast<std::uint64_t>(std::llround(scene.run.duration / scene.time_step()));
+  if (steps_here < header.flow_step)
+    throw InputError(source, "run.duration",
+                     fmt::format("is {} s here, but the checkpoint is at flow t = {:.6g} s (step {}): a resumed run "
+                                 "can be extended, not shortened",
+                                 scene.run.duration, header.flow_time, header.flow_step));
   const CheckpointHeader mine = checkpoint_header_for(scene);
   if (mine.scene_type != header.scene_type || mine.dimension != header.dimension ||
       mine.normal_model != header.normal_model || mine.friction != header.friction)

@@ -76,6 +76,9 @@ std::optional<SceneDifference> first_scene_difference(const nlohmann::json& here
 
 // Throws InputError(source, key, ...) when the scene is not the checkpoint's
 // (the first differing key), or its type, dimension or model flags differ.
+// run.duration alone may differ, as long as it does not end the run before
+// the checkpoint's flow step: a run is extended by resuming it with a longer
+// one (bitwise the run that had the longer duration from the start).
 void check_checkpoint_scene(const SceneDescription& scene, const CheckpointHeader& header, const std::string& source);
 
 // Files. write_checkpoint_file throws std::runtime_error on I/O failure;

@@ -166,7 +166,8 @@ class FlowScene {
   // Runs the flow from flow_.step to its end: a sample every sample_interval,
   // a snapshot every snapshot_interval, a checkpoint at the first sample at
   // or after each multiple of checkpoint_interval (after that step's
-  // snapshot, so a resumed run repeats none), progress lines as `phase`.
+  // snapshot, so a resumed run repeats none) and at the end, progress lines
+  // as `phase`.
   // Returns the flow's wall time, earlier sessions of a resumed run included.
   double run_flow(std::string_view phase) {
     const std::uint64_t total = total_steps();
@@ -178,6 +179,7 @@ class FlowScene {
       return check_every ? (n / check_every + 1) * check_every : std::numeric_limits<std::uint64_t>::max();
     };
     std::uint64_t next_check = next_multiple(first);
+    std::uint64_t checkpointed = first;  // the state at `first` is in a checkpoint already (or none is kept)
     const double wall_before = flow_.wall_seconds;  // earlier sessions of a resumed run
     const auto t0 = SceneClock::now();
     auto last_report = t0;
@@ -189,6 +191,7 @@ class FlowScene {
         if (n >= next_check) {
           flow_.step = n;
           checkpoint(wall_before + seconds_since(t0));
+          checkpointed = n;
           next_check = next_multiple(n);
         }
       }
@@ -202,7 +205,11 @@ class FlowScene {
     }
     flow_.step = std::max(first, total);
     refresh_tracers();
-    return wall_before + seconds_since(t0);
+    const double wall = wall_before + seconds_since(t0);
+    // The end state too, so that a finished run can be extended (resumed
+    // with a longer run.duration).
+    if (check_every && flow_.step > checkpointed) checkpoint(wall);
+    return wall;
   }
 
   // Tracers are followed by index, re-found by id when the engine reorders beads.
