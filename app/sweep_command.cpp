@@ -14,9 +14,11 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "io/atomic_file.hpp"
 #include "io/input_error.hpp"
+#include "io/scene_file.hpp"
 #include "io/sweep_file.hpp"
 
 extern char** environ;
@@ -34,16 +36,44 @@ struct Options {
 };
 Options options;
 
-enum class CaseState { finished, interrupted, pending };
+enum class CaseState { finished, shorter, interrupted, pending };
 
-CaseState state_of(const fs::path& dir) {
-  if (fs::exists(dir / "summary.json")) return CaseState::finished;
+// A case is finished when it has a summary from a run as long as the sweep
+// now asks (`duration`, its resolved run.duration). A shorter finished
+// incline or tumbler run is run again with --resume, which extends it from
+// its final checkpoint (or says why it cannot, e.g. a run from before
+// granseg kept one).
+CaseState state_of(const fs::path& dir, double duration) {
+  if (fs::exists(dir / "summary.json")) {
+    try {
+      const auto scene = nlohmann::json::parse(std::ifstream(dir / "summary.json")).at("scene");
+      const std::string type = scene.at("scene").at("type");
+      if ((type == "incline" || type == "tumbler") && scene.at("run").at("duration").get<double>() < duration)
+        return CaseState::shorter;
+    } catch (const nlohmann::json::exception&) {
+      // not a summary this granseg can read: the case stands as it is
+    }
+    return CaseState::finished;
+  }
   if (fs::exists(fs::path(dir.string() + ".partial"))) return CaseState::interrupted;
   return CaseState::pending;
 }
 
 const char* to_string(CaseState s) {
-  return s == CaseState::finished ? "finished" : s == CaseState::interrupted ? "interrupted" : "pending";
+  switch (s) {
+    case CaseState::finished: return "finished";
+    case CaseState::shorter: return "shorter";
+    case CaseState::interrupted: return "interrupted";
+    case CaseState::pending: break;
+  }
+  return "pending";
+}
+
+// The run.duration each case will have (its scene with the case's --set).
+std::vector<double> planned_durations(const Sweep& sw) {
+  std::vector<double> d;
+  for (const auto& c : sw.cases) d.push_back(load_scene(sw.scene, c.sets).run.duration);
+  return d;
 }
 
 std::string self_executable() { return fs::read_symlink("/proc/self/exe").string(); }
@@ -127,8 +157,9 @@ int run(const Sweep& sw, const fs::path& out, int jobs) {
   const std::string exe = self_executable();
   std::vector<std::size_t> todo;
   std::size_t finished = 0;
+  const std::vector<double> duration = planned_durations(sw);
   for (std::size_t k = 0; k < sw.cases.size(); ++k) {
-    const CaseState st = state_of(out / sw.cases[k].name);
+    const CaseState st = state_of(out / sw.cases[k].name, duration[k]);
     if (st == CaseState::finished) ++finished;
     else todo.push_back(k);
   }
@@ -142,9 +173,10 @@ int run(const Sweep& sw, const fs::path& out, int jobs) {
     while (next < todo.size() && running.size() < std::size_t(jobs)) {
       const SweepCase& c = sw.cases[todo[next]];
       const std::string log = (out / (c.name + ".log")).string();
-      const bool resumes = state_of(out / c.name) == CaseState::interrupted;
+      const CaseState st = state_of(out / c.name, duration[todo[next]]);
       running[spawn_case(run_arguments(exe, sw, c, out), log)] = {todo[next], Clock::now()};
-      std::printf("started  %s%s\n", c.name.c_str(), resumes ? " (resuming)" : "");
+      std::printf("started  %s%s\n", c.name.c_str(),
+                  st == CaseState::interrupted ? " (resuming)" : st == CaseState::shorter ? " (extending)" : "");
       std::fflush(stdout);
       ++next;
     }
@@ -185,7 +217,8 @@ CLI::App* add_sweep_command(CLI::App& app) {
   sub->add_option("--out", options.out_dir, "results folder: one folder per case, NAME.log beside it")->required();
   sub->add_option("--jobs", options.jobs, "cases run at a time (default: one per core)")->check(CLI::Range(1, 256));
   sub->add_flag("--slurm", options.slurm, "write --out/sweep.slurm and cases.txt (a SLURM job array) and stop");
-  sub->add_flag("--list", options.list, "list the cases and their state (finished, interrupted, pending) and stop");
+  sub->add_flag("--list", options.list, "list the cases and their state (finished; shorter: finished, but shorter than the sweep's run.duration, "
+                "to be extended; interrupted; pending) and stop");
   return sub;
 }
 
@@ -193,10 +226,12 @@ int run_sweep_command(const CLI::App&) {
   const Sweep sw = load_sweep(options.sweep_file);
   const fs::path out = options.out_dir;
   if (options.list) {
-    for (const auto& c : sw.cases) {
+    const std::vector<double> duration = planned_durations(sw);
+    for (std::size_t k = 0; k < sw.cases.size(); ++k) {
       std::string sets;
-      for (const auto& s : c.sets) sets += " " + s;
-      std::printf("%-12s %s:%s\n", to_string(state_of(out / c.name)), c.name.c_str(), sets.c_str());
+      for (const auto& s : sw.cases[k].sets) sets += " " + s;
+      std::printf("%-12s %s:%s\n", to_string(state_of(out / sw.cases[k].name, duration[k])),
+                  sw.cases[k].name.c_str(), sets.c_str());
     }
     return 0;
   }

@@ -334,6 +334,32 @@ BOOST_AUTO_TEST_CASE(sweep_runs_each_case_once_and_resumes) {
   BOOST_TEST(r.output.find("bad_sweep.toml") != std::string::npos);
 }
 
+// A sweep given a longer run.duration extends its finished cases (each from
+// its final checkpoint) instead of taking them as done.
+BOOST_AUTO_TEST_CASE(sweep_extends_finished_cases_to_a_longer_duration) {
+  const fs::path scene = write_file("sweep_incline.toml", tiny_incline);
+  const auto sweep_file = [&](const std::string& name, const std::string& duration) {
+    return write_file(name, "scene = \"" + scene.string() + "\"\n[set]\n\"run.checkpoint_interval\" = 0.02\n" +
+                                duration + "[vary]\n\"scene.size_ratio\" = [2.0]\n");
+  };
+  const fs::path out = work / "sweep_extend";
+  fs::remove_all(out);
+  auto r = granseg("sweep " + sweep_file("short.toml", "").string() + " --out " + out.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.output);
+  const fs::path longer = sweep_file("long.toml", "\"run.duration\" = 0.07\n");
+  r = granseg("sweep " + longer.string() + " --out " + out.string() + " --list");
+  BOOST_TEST(mentions(r.output, "shorter      size_ratio-2"));
+  r = granseg("sweep " + longer.string() + " --out " + out.string());
+  BOOST_TEST(r.status == 0, r.output);
+  BOOST_TEST(mentions(r.output, "0 finished, 1 to run"));
+  BOOST_TEST(mentions(r.output, "(extending)"));
+  const auto js = nlohmann::json::parse(std::ifstream(out / "size_ratio-2" / "summary.json"));
+  BOOST_TEST(js["scene"]["run"]["duration"] == 0.07);
+  BOOST_TEST(js["resumed_at_steps"] == nlohmann::json::array({25000}));
+  r = granseg("sweep " + longer.string() + " --out " + out.string());
+  BOOST_TEST(mentions(r.output, "1 finished, 0 to run"));
+}
+
 // `granseg pack`: a jammed bidisperse disk packing written as VTP and LAMMPS
 // data; the data file read back (by hand: this file keeps to the command
 // line) has the 300 disks, no overlaps across the periodic box, and the
