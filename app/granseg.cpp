@@ -98,7 +98,9 @@ class ResultsDir {
         throw InputError("--out", "",
                          "results directory '" + dir + "' exists" +
                              (resume ? " (that run finished and kept no final checkpoint to extend it from)" : "") +
-                             "; use --overwrite to replace it");
+                             "; use --overwrite to replace it" +
+                             (fs::exists(final_checkpoint) ? ", or --resume with a longer run.duration to extend it"
+                                                           : ""));
       extending_ = resuming_ = true;
       if (fs::exists(checkpoint_)) return;  // an extension, interrupted: go on with it
       can_extend(final_checkpoint.string());

@@ -217,8 +217,9 @@ CLI::App* add_sweep_command(CLI::App& app) {
   sub->add_option("--out", options.out_dir, "results folder: one folder per case, NAME.log beside it")->required();
   sub->add_option("--jobs", options.jobs, "cases run at a time (default: one per core)")->check(CLI::Range(1, 256));
   sub->add_flag("--slurm", options.slurm, "write --out/sweep.slurm and cases.txt (a SLURM job array) and stop");
-  sub->add_flag("--list", options.list, "list the cases and their state (finished; shorter: finished, but shorter than the sweep's run.duration, "
-                "to be extended; interrupted; pending) and stop");
+  sub->add_flag("--list", options.list,
+                "list the cases and their state (finished; shorter: finished, but shorter than the sweep's "
+                "run.duration, to be extended; interrupted; pending) and stop");
   return sub;
 }
 

@@ -48,8 +48,9 @@ struct Sweep {
 // key on a syntax error, a missing scene, an unknown table, a [vary] entry
 // that is not a non-empty array of numbers, strings or booleans, or a key
 // both set and varied (or set in a group and outside it), an unknown key in
-// a group, or two cases with the same folder name. Keys are checked against the scene schema by
-// `granseg sweep`, which loads each case's scene before it runs any.
+// a group, or two cases with the same folder name. Keys are checked against
+// the scene schema by `granseg sweep`, which loads each case's scene before
+// it runs any.
 Sweep load_sweep(const std::string& path);
 
 }  // namespace granseg
