@@ -79,7 +79,8 @@ void combine(const std::string& path, const toml::node* vary, const std::string&
         if (text.empty() && !v.is_string())
           throw InputError(path, prefix + "." + key, "values must be numbers, strings or booleans" + line_of(v));
         SweepCase d = c;
-        d.name += (d.name.empty() ? "" : "_") + fragment(key, text);
+        if (!d.name.empty()) d.name += '_';
+        d.name += fragment(key, text);
         d.sets.push_back(key + "=" + text);
         next.push_back(std::move(d));
       }
