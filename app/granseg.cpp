@@ -140,8 +140,11 @@ class ResultsDir {
   bool extending() const { return extending_; }
   const std::string& checkpoint_path() const { return checkpoint_; }
   std::string path(const std::string& name) const { return (fs::path(partial_) / name).string(); }
-  void commit() {
-    if (fs::exists(checkpoint_)) fs::rename(checkpoint_, path(final_checkpoint_name));  // the end state
+  // keep_end_state: the checkpoint holds the flow's end (not a stale earlier
+  // state, as when a resumed run was given run.checkpoint_interval = 0).
+  void commit(bool keep_end_state) {
+    if (keep_end_state) fs::rename(checkpoint_, path(final_checkpoint_name));
+    else fs::remove(checkpoint_);
     fs::remove(checkpoint_ + ".tmp");
     fs::remove_all(final_);
     fs::rename(partial_, final_);
@@ -187,6 +190,7 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
   });
   const auto t0 = std::chrono::steady_clock::now();
   nlohmann::json summary;
+  bool end_state_kept = false;  // the checkpoint in DIR.partial is the flow's end
   if (scene.type == SceneType::binary_collision) {
     const auto r = run_binary_collision(scene);
     summary = to_json(r);
@@ -215,6 +219,7 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
           if (std::find(kept.begin(), kept.end(), name) == kept.end()) fs::remove(f.path());
         }
       if (!kept.empty()) pvd.write();
+      end_state_kept = resume.header.flow_step == std::uint64_t(std::llround(scene.run.duration / scene.time_step()));
       std::cerr << fmt::format("granseg: {} {} at flow step {} (t = {:.6g} s) to {:.6g} s\n",
                                dir.extending() ? "extending" : "resuming", dir.checkpoint_path(),
                                resume.header.flow_step, resume.header.flow_time, scene.run.duration);
@@ -237,6 +242,7 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
     };
     hooks.checkpoint = [&](const Checkpoint& c) {
       write_checkpoint_file(dir.checkpoint_path(), c.state, {{"snapshots", pvd_entries_json(pvd)}});
+      end_state_kept = c.step == c.total_steps;
       maybe_stop(c.step);
     };
     RunOutput out;
@@ -252,7 +258,7 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
   }
   summary.update(provenance(scene));
   write_json(dir.path("summary.json"), summary);
-  dir.commit();
+  dir.commit(end_state_kept);
   std::cout << "results in " << out_dir << "\n";
   return 0;
 }

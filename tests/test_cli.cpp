@@ -201,12 +201,19 @@ BOOST_AUTO_TEST_CASE(killed_run_resumes_to_the_uninterrupted_results) {
   BOOST_TEST(mentions(r3.output, "scene.slope_deg"));
   BOOST_TEST(fs::exists(partial / "checkpoint.bin"));
 
-  const auto r4 = granseg(args + resumed.string() + " --resume");
+  // Resumed with no more checkpoints (the interval may change): the results are
+  // the same, and the checkpoint of step 10000, stale by then, is not kept as the end state.
+  const auto r4 = granseg(args + resumed.string() + " --resume --set run.checkpoint_interval=0");
   BOOST_REQUIRE_MESSAGE(r4.status == 0, r4.output);
   BOOST_TEST(mentions(r4.output, "resuming"));
   BOOST_TEST(!fs::exists(partial));
   BOOST_TEST(!fs::exists(resumed / "checkpoint.bin"));
-  BOOST_TEST(comparable_summary(resumed) == comparable_summary(straight));
+  BOOST_TEST(!fs::exists(resumed / "final_checkpoint.bin"));
+  auto same_but_interval = [](nlohmann::json js) {
+    js["scene"]["run"].erase("checkpoint_interval");
+    return js;
+  };
+  BOOST_TEST(same_but_interval(comparable_summary(resumed)) == same_but_interval(comparable_summary(straight)));
   const auto js = nlohmann::json::parse(std::ifstream(resumed / "summary.json"));
   BOOST_TEST(js["resumed_at_steps"] == nlohmann::json::array({10000}));
   for (const char* file : {"tracers.csv", "profiles.csv", "flow.csv", "snapshots.pvd", "snapshots/state_000000.vtp",
