@@ -182,7 +182,7 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
   ResultsDir dir(out_dir, options.overwrite, options.resume, [&](const std::string& final_checkpoint) {
     const CheckpointHeader done = read_checkpoint_file(final_checkpoint).header;
     check_checkpoint_scene(scene, done, scene_path);
-    if (std::llround(scene.run.duration / scene.time_step()) == static_cast<long long>(done.flow_step))
+    if (scene.flow_steps() == done.flow_step)
       throw InputError(scene_path, "run.duration",
                        fmt::format("is {} s, the duration the run in '{}' finished at: to extend it, give a longer "
                                    "one (--set run.duration=...)",
@@ -219,7 +219,7 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
           if (std::find(kept.begin(), kept.end(), name) == kept.end()) fs::remove(f.path());
         }
       if (!kept.empty()) pvd.write();
-      end_state_kept = resume.header.flow_step == std::uint64_t(std::llround(scene.run.duration / scene.time_step()));
+      end_state_kept = resume.header.flow_step == scene.flow_steps();
       std::cerr << fmt::format("granseg: {} {} at flow step {} (t = {:.6g} s) to {:.6g} s\n",
                                dir.extending() ? "extending" : "resuming", dir.checkpoint_path(),
                                resume.header.flow_step, resume.header.flow_time, scene.run.duration);

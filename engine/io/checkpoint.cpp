@@ -153,8 +153,7 @@ void check_checkpoint_scene(const SceneDescription& scene, const CheckpointHeade
                      fmt::format("is {} here but {} in the checkpoint; a resumed run must have the scene it was "
                                  "started with (same scene file, same --set options)",
                                  d->here, d->checkpoint));
-  const auto steps_here = static_cast<std::uint64_t>(std::llround(scene.run.duration / scene.time_step()));
-  if (steps_here < header.flow_step)
+  if (scene.flow_steps() < header.flow_step)
     throw InputError(source, "run.duration",
                      fmt::format("is {} s here, but the checkpoint is at flow t = {:.6g} s (step {}): a resumed run "
                                  "can be extended, not shortened",

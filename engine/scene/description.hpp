@@ -4,6 +4,7 @@
 // its allowed range and a one-line meaning.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -150,6 +151,8 @@ struct SceneDescription {
   InitialParams initial;
 
   double time_step() const { return contact.collision_time / integration.steps_per_collision; }
+  // Steps of the flow: run.duration in time steps.
+  std::uint64_t flow_steps() const { return static_cast<std::uint64_t>(std::llround(run.duration / time_step())); }
   double stiffness_ratio() const {
     return contact.stiffness_ratio >= 0 ? contact.stiffness_ratio : (dimension == 3 ? 2.0 / 7.0 : 1.0 / 3.0);
   }

@@ -95,7 +95,7 @@ class FlowScene {
   nlohmann::json preparation_;
   Flow flow_;
 
-  std::uint64_t total_steps() const { return static_cast<std::uint64_t>(std::llround(s_.run.duration / sys_.dt)); }
+  std::uint64_t total_steps() const { return s_.flow_steps(); }  // sys_.dt is s_.time_step()
   std::uint64_t steps_per(double interval) const {
     return interval > 0 ? std::max<std::uint64_t>(1, std::llround(interval / sys_.dt)) : 0;
   }

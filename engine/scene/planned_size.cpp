@@ -56,8 +56,8 @@ int planned_tumbler_around(const SceneDescription& s) {
 PlannedSize planned_size(const SceneDescription& s) {
   PlannedSize p;
   const double d = s.beads.diameter;
-  p.time_step = s.contact.collision_time / s.integration.steps_per_collision;
-  p.flow_steps = static_cast<std::uint64_t>(std::llround(s.run.duration / p.time_step));
+  p.time_step = s.time_step();
+  p.flow_steps = s.flow_steps();
   if (s.type == SceneType::incline) {
     if (s.initial.lammps_data.empty())
       p.bed_beads = planned_incline_bed(s, s.incline.length * d * (s.dimension == 3 ? s.incline.width * d : 1.0));
