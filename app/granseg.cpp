@@ -294,12 +294,23 @@ void write_bench(const std::string& out_dir, const std::string& name, int thread
   std::cout << js.dump() << "\n";
 }
 
+// With each thread's seconds in the parts of the step (dem/step_phases.hpp):
+// on several threads, the waits say how far the threads were out of balance.
 nlohmann::json timing_json(const FlowTiming& t) {
+  nlohmann::json phases = nlohmann::json::array();
+  for (const StepPhases& ph : t.phases)
+    phases.push_back({{"integrate", ph.integrate},
+                      {"wait_positions", ph.wait_positions},
+                      {"rebuild", ph.rebuild},
+                      {"forces", ph.forces},
+                      {"wait_forces", ph.wait_forces},
+                      {"finish", ph.finish}});
   return {{"atoms", t.particles},
           {"steps", t.steps},
           {"loop_seconds", t.seconds},
           {"particle_steps_per_second", t.particle_steps_per_second},
-          {"neighbour_rebuilds", t.rebuilds}};
+          {"neighbour_rebuilds", t.rebuilds},
+          {"thread_phase_seconds", phases}};
 }
 
 // ---- fill-incline3d (issue 4): the hybrid event-driven/DEM fill against DEM alone ----

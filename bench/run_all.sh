@@ -41,6 +41,12 @@ mkdir -p "$out"
 json_num() {
   grep -o "\"$2\"[[:space:]]*:[[:space:]]*[-+0-9.eE]*" "$1" | head -n 1 | sed 's/.*:[[:space:]]*//'
 }
+# Sum of every number stored under "KEY" in a JSON file (one per thread in
+# thread_phase_seconds).
+json_sum() {
+  grep -o "\"$2\"[[:space:]]*:[[:space:]]*[-+0-9.eE]*" "$1" | sed 's/.*:[[:space:]]*//' |
+    awk '{ s += $1; n++ } END { if (n) printf "%.6g", s }'
+}
 json_str() { printf '"%s"' "$(printf '%s' "$1" | sed 's/\\/\\\\/g; s/"/\\"/g' | tr -d '\n\r\t')"; }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (a == "" || b == "" || b == 0) print "null"; else printf "%.4g", a / b }'; }
 granseg() { "$build/app/granseg" "$@"; }
@@ -167,6 +173,19 @@ scale=$(rate incline3d-scale-granseg)
   printf '    "fill_incline3d_dem_over_hybrid_wall_time_target_5": %s,\n' "$(or_null fill-incline3d-granseg wall_ratio_dem_over_hybrid)"
   printf '    "fill_tumbler2d_dem_over_hybrid_wall_time_target_5": %s,\n' "$(or_null fill-tumbler2d-granseg wall_ratio_dem_over_hybrid)"
   printf '    "edmd_hs_over_smallenburg_1.1e6": %s\n  },\n' "$(ratio "$(rate edmd-hs-granseg collisions_per_second)" 1.1e6)"
+  # Where the two threads' time went (granseg bench's thread_phase_seconds,
+  # summed over the threads): the share spent waiting at the step's two
+  # barriers, and in the list rebuild, which one thread does while the other waits.
+  two="$out/incline3d-thin-granseg-2threads.json"
+  if [[ -r $two ]]; then
+    waits=$(awk -v a="$(json_sum "$two" wait_positions)" -v b="$(json_sum "$two" wait_forces)" 'BEGIN { print a + b }')
+    all=0
+    for k in integrate wait_positions rebuild forces wait_forces finish; do
+      all=$(awk -v a="$all" -v b="$(json_sum "$two" "$k")" 'BEGIN { print a + b }')
+    done
+    printf '  "two_threads_time_shares": {"barrier_waits": %s, "rebuild": %s},\n' \
+      "$(ratio "$waits" "$all")" "$(ratio "$(json_sum "$two" rebuild)" "$all")"
+  fi
   # Projection: the paper's thin 3D incline curve (experiments/sweeps/nath3d.toml,
   # one case per size ratio, each as long as experiments/incline3d/thin.toml),
   # at the measured one-thread speed of incline3d-thin, two cases at a time,

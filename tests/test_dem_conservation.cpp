@@ -5,6 +5,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "dims.hpp"
+#include <chrono>
 #include <random>
 
 #include "dem/dem_system.hpp"
@@ -180,13 +181,31 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(two_threads_agree_with_one_to_round_off, T, Dims) 
   // Threads own ranges of beads; forces on beads of another range are
   // spilled and added after the join in a fixed order. So two threads repeat
   // themselves bit for bit, and differ from one thread only by the order of
-  // force sums (round-off), with momentum still conserved.
+  // force sums (round-off), with momentum still conserved. The repeat times
+  // the parts of its steps (time_phases), which must leave it bitwise the same.
   auto one = periodic_gas<D>(21, 0.1);
   auto two = periodic_gas<D>(21, 0.1);
   auto again = periodic_gas<D>(21, 0.1);
   two.threads = again.threads = 2;
+  again.time_phases = true;
   const auto p0 = momentum<D>(two);
+  const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < 3000; ++k) one.step(), two.step(), again.step();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // One entry a thread, each part timed, none longer than the whole loop.
+  BOOST_TEST_REQUIRE(again.phases().size() == 2u);
+  for (const StepPhases& ph : again.phases()) {
+    const double parts[] = {ph.integrate, ph.wait_positions, ph.rebuild, ph.forces, ph.wait_forces, ph.finish};
+    double sum = 0;
+    for (double x : parts) {
+      BOOST_TEST(x >= 0.0);
+      sum += x;
+    }
+    BOOST_TEST(ph.forces > 0.0);
+    BOOST_TEST(ph.integrate > 0.0);
+    BOOST_TEST(sum <= wall);
+  }
+  BOOST_TEST(two.phases().empty());  // not timed
   double worst = 0, repeat = 0;
   for (std::size_t i = 0; i < one.p.size(); ++i) {
     worst = std::max(worst, (one.unwrapped(i) - two.unwrapped(i)).norm());

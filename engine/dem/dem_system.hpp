@@ -45,6 +45,7 @@
 #include "core/box.hpp"
 #include "core/particles.hpp"
 #include "dem/energy.hpp"
+#include "dem/step_phases.hpp"
 #include "dem/wall_motion.hpp"
 #include "neighbours/pair_list.hpp"
 
@@ -99,6 +100,9 @@ class DemSystem {
   // The incline's sticky plane: a flowing bead touching z = 0 freezes.
   bool sticky_plane = false;
   int threads = 1;  // of the step; results differ between counts at round-off
+  // Whether step() times its parts on each thread (phases): seven clock
+  // reads a thread and step, for the benchmarks; results are unchanged.
+  bool time_phases = false;
   // The wall motion's parameters and state (RotatingWalls: centre, omega, the
   // reference positions and the work done by the walls). The rotation angle
   // is omega * steps * dt: whoever starts the rotation sets steps = 0.
@@ -149,17 +153,22 @@ class DemSystem {
   void step() {
     const int T = step_threads();
     if (sums_.size() < std::size_t(T)) sums_.resize(T);
+    if (time_phases && phases_.size() < std::size_t(T)) phases_.resize(T);
     const Rotation rot = rotation();
 #pragma omp parallel num_threads(T) if (T > 1)
     {
       const int t = T > 1 ? omp_get_thread_num() : 0;
       ThreadSums& mine = sums_[t];
       mine = {};
+      PhaseClock clock(time_phases);
+      StepPhases lapped;  // on the thread's stack: its laps share no cache line with another thread's
       // Read before the barrier, as the single below changes it: every
       // thread must take the same branch.
       const bool prepared = forces_prepared(T);
       kick_drift(t, T, rot, mine);
+      clock.lap(lapped.integrate);
 #pragma omp barrier
+      clock.lap(lapped.wait_positions);
       bool need_rebuild = false;
       for (int k = 0; k < T; ++k) need_rebuild = need_rebuild || sums_[k].need_rebuild;
       if (need_rebuild || !prepared) {
@@ -170,8 +179,11 @@ class DemSystem {
           prepare_forces(T);
         }
       }
+      clock.lap(lapped.rebuild);
       thread_forces(t, T, true);
+      clock.lap(lapped.forces);
 #pragma omp barrier
+      clock.lap(lapped.wait_forces);
       if (pairs.large.pairs.empty()) {
         gather_forces(t, T);
       } else {
@@ -179,6 +191,8 @@ class DemSystem {
         finish_forces(T, true);
       }
       kick(t, T, rot, mine);
+      clock.lap(lapped.finish);
+      if (time_phases) phases_[t] += lapped;
     }
     if constexpr (Walls::moves) {
       double wall_work = 0.0;
@@ -254,6 +268,11 @@ class DemSystem {
   }
 
   std::size_t rebuilds() const { return pairs.builds; }
+
+  // The time each thread spent in the parts of step() since the last
+  // clear_phases(), while time_phases was on (one entry a thread).
+  const std::vector<StepPhases>& phases() const { return phases_; }
+  void clear_phases() { phases_.clear(); }
 
   // Checkpoints: the whole state between two steps, private arrays included,
   // so that a system restored into a fresh DemSystem continues bitwise as
@@ -429,6 +448,21 @@ class DemSystem {
     double wall_work_kick = 0.0;  // and in the second
   };
   std::vector<ThreadSums> sums_;
+  std::vector<StepPhases> phases_;  // summed over the timed steps, a thread each
+
+  // A thread's clock for time_phases: lap(x) adds the time since the last
+  // lap to x (nothing when off).
+  struct PhaseClock {
+    bool on;
+    double last;
+    explicit PhaseClock(bool enabled) : on(enabled), last(enabled ? omp_get_wtime() : 0.0) {}
+    void lap(double& into) {
+      if (!on) return;
+      const double now = omp_get_wtime();
+      into += now - last;
+      last = now;
+    }
+  };
 
   // The wall rotation's cosines and sines at the start and end of the step
   // (moving walls only).

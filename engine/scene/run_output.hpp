@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dem/step_phases.hpp"
+
 namespace granseg {
 
 struct Table {
@@ -74,6 +76,7 @@ struct FlowTiming {
   double seconds = 0;
   double particle_steps_per_second = 0;
   std::size_t rebuilds = 0;
+  std::vector<StepPhases> phases;  // each thread's time in the parts of the timed steps
 };
 
 }  // namespace granseg

@@ -43,15 +43,20 @@ std::size_t tracer_count(const SceneDescription& s, const Particles<D>& p, doubl
       1, std::llround(t.volume_fraction / (1 - t.volume_fraction) * small / Dim<D>::measure(r_t)));
 }
 
-// Times `steps` steps after `warmup` untimed ones (the benchmarks).
+// Times `steps` steps after `warmup` untimed ones (the benchmarks), with
+// each thread's time in the parts of the step.
 template <class Sys>
 FlowTiming time_steps(Sys& sys, std::uint64_t warmup, std::uint64_t steps) {
   for (std::uint64_t k = 0; k < warmup; ++k) sys.step();
   const std::size_t builds0 = sys.rebuilds();
+  sys.clear_phases();
+  sys.time_phases = true;
   const auto t0 = SceneClock::now();
   for (std::uint64_t k = 0; k < steps; ++k) sys.step();
   FlowTiming t;
   t.seconds = seconds_since(t0);
+  sys.time_phases = false;
+  t.phases = sys.phases();
   t.particles = sys.p.size();
   t.steps = steps;
   t.particle_steps_per_second = double(t.particles) * double(steps) / t.seconds;
