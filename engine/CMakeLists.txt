@@ -12,9 +12,11 @@ list(REMOVE_ITEM GRANSEG_ENGINE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/analysis/com
 add_library(granseg_engine STATIC ${GRANSEG_ENGINE_SOURCES})
 # The batched contact law is vectorised across contacts only if its selects
 # may evaluate both arms (no trap on a floating-point exception, no errno
-# from a square root); neither option changes a result.
+# from a square root); neither option changes a result. No contraction into
+# fused multiply-adds: AVX-512F has them, and its clone must round as the
+# others do.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/contact/contact_batch.cpp
-                            PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
+                            PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno;-ffp-contract=off")
 target_include_directories(granseg_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The build information (core/build_info.hpp), a library of its own so that a

@@ -123,9 +123,11 @@ template <int D, bool Friction>
 
 }  // namespace
 
-// The AVX2 clone adds no FMA (it is a separate target), so both clones round
-// alike and a run does not depend on the processor it ran on.
-#define GRANSEG_CLONES [[gnu::target_clones("avx2", "default")]]
+// The AVX2 clone adds no FMA (it is a separate target), and the AVX-512F
+// one, whose instruction set has them, is compiled with -ffp-contract=off
+// (engine/CMakeLists.txt): every clone rounds alike and a run does not
+// depend on the processor it ran on.
+#define GRANSEG_CLONES [[gnu::target_clones("avx512f", "avx2", "default")]]
 GRANSEG_CLONES void evaluate_contacts(ContactBatch<2, false>& b, const ContactConstants& cc) { evaluate(b, cc); }
 GRANSEG_CLONES void evaluate_contacts(ContactBatch<2, true>& b, const ContactConstants& cc) { evaluate(b, cc); }
 GRANSEG_CLONES void evaluate_contacts(ContactBatch<3, false>& b, const ContactConstants& cc) { evaluate(b, cc); }

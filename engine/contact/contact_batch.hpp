@@ -12,9 +12,12 @@
 // end in the step (their impulse corrections and energy terms) when it
 // scatters.
 //
-// evaluate_contacts is compiled twice, for x86-64 and for AVX2 (four
-// doubles a vector), and the processor picks at run time: the binary stays
-// portable.
+// evaluate_contacts is compiled three times, for x86-64, AVX2 (four doubles
+// a vector) and AVX-512F (eight), and the processor picks at run time: the
+// binary stays portable, and the three round alike (no fused multiply-adds),
+// so a run does not depend on the processor. The AVX-512F clone made the
+// thin incline's whole process 7 % faster on one thread here (median of 10
+// pairs run in turn against the AVX2 one; CSVs bitwise the same).
 #pragma once
 
 #include <cstddef>
