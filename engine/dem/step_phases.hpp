@@ -3,9 +3,9 @@
 
 namespace granseg {
 
-// Wall-clock seconds a thread spent in each part of step() (DemSystem::
-// time_phases): what limits a step on several threads, since each barrier
-// waits for the slowest thread. The waits are the time a thread sat at a
+// Wall-clock seconds a thread spent in each part of DemSystem::step() (when
+// its time_phases is on): what limits a step on several threads, since each
+// barrier waits for the slowest thread. The waits are the time a thread sat at a
 // barrier for the others; `rebuild` is the list rebuild done by one thread,
 // the others waiting for it, so it counts on every thread.
 struct StepPhases {
