@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "core/box.hpp"
+#include "core/huge_page_allocator.hpp"
 #include "core/particles.hpp"
 
 namespace granseg {
@@ -62,8 +63,11 @@ struct PairBlock {
     std::uint32_t i, j;    // i < j
     std::uint32_t image;   // separation is x_i - (x_j + shift[image])
   };
-  std::vector<Pair> pairs;
-  std::vector<State> state;
+  // Remade at every build, and the force loop's largest arrays.
+  template <class T>
+  using Array = std::vector<T, HugePageAllocator<T>>;
+  Array<Pair> pairs;
+  Array<State> state;
 
   void clear() { pairs.clear(); state.clear(); }
 
@@ -89,8 +93,8 @@ struct PairBlock {
     std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
       return pairs[x].i != pairs[y].i ? pairs[x].i < pairs[y].i : pairs[x].j < pairs[y].j;
     });
-    std::vector<Pair> p2(pairs.size());
-    std::vector<State> s2(state.size());
+    Array<Pair> p2(pairs.size());
+    Array<State> s2(state.size());
     for (std::size_t k = 0; k < order.size(); ++k) p2[k] = pairs[order[k]], s2[k] = state[order[k]];
     pairs.swap(p2);
     state.swap(s2);
