@@ -147,9 +147,10 @@ class DemSystem {
   // with two barriers: after the first half kick and drift (every position
   // is needed by the forces) and after the forces (forces another thread
   // computed for its beads are added before its second half kick). The list
-  // rebuild, and the large beads' pairs when there are any, are done by one
-  // thread behind a barrier of their own. The sums of the threads are added
-  // in thread order, so a run is reproducible for a given thread count.
+  // rebuild (but for its pair search, which the threads share) and the large
+  // beads' pairs when there are any are done by one thread behind a barrier
+  // of their own. The sums of the threads are added in thread order, so a
+  // run is reproducible for a given thread count.
   void step() {
     const int T = step_threads();
     if (sums_.size() < std::size_t(T)) sums_.resize(T);
@@ -172,10 +173,10 @@ class DemSystem {
       bool need_rebuild = false;
       for (int k = 0; k < T; ++k) need_rebuild = need_rebuild || sums_[k].need_rebuild;
       if (need_rebuild || !prepared) {
+        if (need_rebuild) rebuild(t, T);
 #pragma omp single
         {
           for (int k = 0; k < T; ++k) dissipated_.frozen += sums_[k].frozen;  // beads freeze only with a rebuild
-          if (need_rebuild) rebuild();
           prepare_forces(T);
         }
       }
@@ -395,13 +396,26 @@ class DemSystem {
       }
   }
 
-  void rebuild() {
-    if (sticky_plane) account_wall_pairs();
-    wrap();
-    pairs.drop_stateless();  // before reorder(): renumbers the contacts only
-    if (sort_every_builds && pairs.builds % sort_every_builds == 0) reorder();
-    pairs.build(p, box);
-    x_built_ = p.x;
+  // Called by every thread of a team of T (thread t), or with the defaults
+  // outside a parallel region. The team shares the pair search, two thirds
+  // of a rebuild's time (thin incline, 5,000 steps: 0.106 of 0.158 s on one
+  // thread; the rebuild took 0.143 s on two); the rest is one thread's.
+  void rebuild(int t = 0, int T = 1) {
+#pragma omp single
+    {
+      if (sticky_plane) account_wall_pairs();
+      wrap();
+      pairs.drop_stateless();  // before reorder(): renumbers the contacts only
+      if (sort_every_builds && pairs.builds % sort_every_builds == 0) reorder();
+      pairs.begin_build(p, box, T);
+    }
+    pairs.list_small_part(p, box, t, T);
+#pragma omp barrier
+#pragma omp single
+    {
+      pairs.finish_build(p, box);
+      x_built_ = p.x;
+    }
   }
 
   static std::uint64_t morton(const std::array<std::uint32_t, D>& c) {

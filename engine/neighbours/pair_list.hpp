@@ -170,12 +170,40 @@ class PairList {
   }
 
   void build(const Particles<D>& p, const Box<D>& box) {
+    begin_build(p, box, 1);
+    list_small_part(p, box, 0, 1);
+    finish_build(p, box);
+  }
+
+  // A build in parts, for a team of threads: begin_build (one thread), then
+  // list_small_part for part = 0 .. parts-1 (a thread each, at once: part k
+  // lists the small pairs led by the k-th of `parts` equal bead ranges),
+  // then finish_build (one thread, once every part is listed), which joins
+  // the parts in order and so makes exactly the list build() makes. Part 0
+  // is listed into the new list itself, reserved for the whole, and the
+  // others are appended to it; their buffers are kept for the next build
+  // (fresh memory costs a page fault per 4 KiB).
+  void begin_build(const Particles<D>& p, const Box<D>& box, int parts) {
     images.set(box);
     classify(p);
     drop_stateless();
-    Block new_small, new_large;
     build_grid(p, box);
-    build_small_pairs(p, box, new_small);
+    parts_.resize(std::size_t(parts));
+  }
+  void list_small_part(const Particles<D>& p, const Box<D>& box, int part, int parts) {
+    const std::size_t n = p.size();
+    auto& out = parts_[std::size_t(part)];
+    out.clear();
+    const std::size_t expected = small_listed_ + small_listed_ / 8 + 16;
+    out.reserve(part == 0 ? expected : expected / std::size_t(parts));
+    build_small_pairs(p, box, n * std::size_t(part) / std::size_t(parts), n * std::size_t(part + 1) / std::size_t(parts),
+                      out);
+  }
+  void finish_build(const Particles<D>& p, const Box<D>& box) {
+    Block new_small, new_large;
+    new_small.pairs = std::move(parts_[0]);
+    for (std::size_t k = 1; k < parts_.size(); ++k)
+      new_small.pairs.insert(new_small.pairs.end(), parts_[k].begin(), parts_[k].end());
     build_large_pairs(p, box, new_large);
     new_small.carry_state_from(small);
     new_large.carry_state_from(large);
@@ -194,6 +222,7 @@ class PairList {
   Vec cell_len_ = Vec::Zero();
   std::vector<std::uint32_t> cell_start_, cell_members_, large_ids_;
   std::vector<char> is_large_;
+  std::vector<typename Block::template Array<typename Block::Pair>> parts_;  // of a build in parts
 
   void classify(const Particles<D>& p) {
     std::vector<double> r(p.radius);
@@ -266,12 +295,14 @@ class PairList {
     return !(p.is_wall(i) && p.is_wall(j));
   }
 
-  void build_small_pairs(const Particles<D>& p, const Box<D>& box, Block& out) const {
-    out.pairs.reserve(small_listed_ + small_listed_ / 8 + 16);
+  // The small pairs led by beads [begin, end), appended to out.
+  template <class Pairs>
+  void build_small_pairs(const Particles<D>& p, const Box<D>& box, std::size_t begin, std::size_t end,
+                         Pairs& out) const {
     constexpr int nstencil = D == 2 ? 9 : 27;
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = begin; i < end; ++i) {
       if (is_large_[i]) continue;
-      const std::size_t first = out.pairs.size();
+      const std::size_t first = out.size();
       std::array<int, D> ci;
       for (int k = 0; k < D; ++k) ci[k] = cell_coord(p.x[i], k);
       for (int s = 0; s < nstencil; ++s) {
@@ -295,11 +326,10 @@ class PairList {
           if (j <= i || !listable(p, i, j)) continue;
           const Vec dx = p.x[i] - (p.x[j] + images.shift[image]);
           const double cut = p.radius[i] + p.radius[j] + skin;
-          if (dx.squaredNorm() < cut * cut) out.pairs.push_back({static_cast<std::uint32_t>(i), j, image});
+          if (dx.squaredNorm() < cut * cut) out.push_back({static_cast<std::uint32_t>(i), j, image});
         }
       }
-      std::sort(out.pairs.begin() + first, out.pairs.end(),
-                [](const auto& a, const auto& b) { return a.j < b.j; });
+      std::sort(out.begin() + first, out.end(), [](const auto& a, const auto& b) { return a.j < b.j; });
     }
   }
 
