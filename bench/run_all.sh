@@ -175,7 +175,7 @@ scale=$(rate incline3d-scale-granseg)
   printf '    "edmd_hs_over_smallenburg_1.1e6": %s\n  },\n' "$(ratio "$(rate edmd-hs-granseg collisions_per_second)" 1.1e6)"
   # Where the two threads' time went (granseg bench's thread_phase_seconds,
   # summed over the threads): the share spent waiting at the step's two
-  # barriers, and in the list rebuild, which one thread does while the other waits.
+  # barriers, and in the list rebuild (its pair search shared, the rest one thread's).
   two="$out/incline3d-thin-granseg-2threads.json"
   if [[ -r $two ]]; then
     waits=$(awk -v a="$(json_sum "$two" wait_positions)" -v b="$(json_sum "$two" wait_forces)" 'BEGIN { print a + b }')

@@ -132,6 +132,7 @@ class PairList {
  public:
   using Vec = typename Dim<D>::Vec;
   using Block = PairBlock<State>;
+  using PairArray = typename Block::template Array<typename Block::Pair>;
 
   Block small;   // pairs of two grid-sized beads
   Block large;   // pairs with at least one large bead
@@ -222,7 +223,7 @@ class PairList {
   Vec cell_len_ = Vec::Zero();
   std::vector<std::uint32_t> cell_start_, cell_members_, large_ids_;
   std::vector<char> is_large_;
-  std::vector<typename Block::template Array<typename Block::Pair>> parts_;  // of a build in parts
+  std::vector<PairArray> parts_;  // of a build in parts
 
   void classify(const Particles<D>& p) {
     std::vector<double> r(p.radius);
@@ -296,9 +297,8 @@ class PairList {
   }
 
   // The small pairs led by beads [begin, end), appended to out.
-  template <class Pairs>
   void build_small_pairs(const Particles<D>& p, const Box<D>& box, std::size_t begin, std::size_t end,
-                         Pairs& out) const {
+                         PairArray& out) const {
     constexpr int nstencil = D == 2 ? 9 : 27;
     for (std::size_t i = begin; i < end; ++i) {
       if (is_large_[i]) continue;
