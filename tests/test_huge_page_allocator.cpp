@@ -1,6 +1,6 @@
 // Tests of core/huge_page_allocator: large blocks are whole huge pages on a
-// huge-page boundary, small ones come from operator new, and a vector keeps
-// its elements across growth through the threshold, copies and swaps.
+// huge-page boundary, and a vector keeps its elements, small, across growth
+// through the threshold, copies, swaps and a shrink back below it.
 #define BOOST_TEST_MODULE huge_page_allocator
 #include <boost/test/unit_test.hpp>
 
@@ -35,7 +35,7 @@ BOOST_AUTO_TEST_CASE(large_blocks_are_aligned_zeroed_and_writable_to_their_end) 
   BOOST_TEST(huge_pages::mapped_bytes(n * sizeof(double)) == std::size_t(4) << 20);
 }
 
-BOOST_AUTO_TEST_CASE(small_blocks_come_from_operator_new) {
+BOOST_AUTO_TEST_CASE(a_small_vector_keeps_its_elements) {
   HugeVector<std::uint32_t> v(1000, 7u);  // 4 KB
   BOOST_TEST(v.size() == 1000u);
   BOOST_TEST(v.back() == 7u);

@@ -67,7 +67,7 @@ bool same_states(const Block& a, const Block& b) {
 template <int D>
 void build_in_parts(List<D>& list, const Scene<D>& s, int parts) {
   list.begin_build(s.p, s.box, parts);
-  for (int k = parts - 1; k >= 0; --k) list.list_small_part(s.p, s.box, k, parts);  // in any order
+  for (int k = parts - 1; k >= 0; --k) list.list_small_part(s.p, s.box, k);  // in any order
   list.finish_build(s.p, s.box);
 }
 

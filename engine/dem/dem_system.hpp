@@ -409,7 +409,7 @@ class DemSystem {
       if (sort_every_builds && pairs.builds % sort_every_builds == 0) reorder();
       pairs.begin_build(p, box, T);
     }
-    pairs.list_small_part(p, box, t, T);
+    pairs.list_small_part(p, box, t);
 #pragma omp barrier
 #pragma omp single
     {

@@ -172,13 +172,14 @@ class PairList {
 
   void build(const Particles<D>& p, const Box<D>& box) {
     begin_build(p, box, 1);
-    list_small_part(p, box, 0, 1);
+    list_small_part(p, box, 0);
     finish_build(p, box);
   }
 
   // A build in parts, for a team of threads: begin_build (one thread), then
   // list_small_part for part = 0 .. parts-1 (a thread each, at once: part k
-  // lists the small pairs led by the k-th of `parts` equal bead ranges),
+  // lists the small pairs led by the k-th of `parts` equal bead ranges,
+  // `parts` as begin_build was given),
   // then finish_build (one thread, once every part is listed), which joins
   // the parts in order and so makes exactly the list build() makes. Part 0
   // is listed into the new list itself, reserved for the whole, and the
@@ -191,14 +192,13 @@ class PairList {
     build_grid(p, box);
     parts_.resize(std::size_t(parts));
   }
-  void list_small_part(const Particles<D>& p, const Box<D>& box, int part, int parts) {
-    const std::size_t n = p.size();
-    auto& out = parts_[std::size_t(part)];
+  void list_small_part(const Particles<D>& p, const Box<D>& box, int part) {
+    const std::size_t n = p.size(), parts = parts_.size(), k = std::size_t(part);
+    auto& out = parts_[k];
     out.clear();
     const std::size_t expected = small_listed_ + small_listed_ / 8 + 16;
-    out.reserve(part == 0 ? expected : expected / std::size_t(parts));
-    build_small_pairs(p, box, n * std::size_t(part) / std::size_t(parts), n * std::size_t(part + 1) / std::size_t(parts),
-                      out);
+    out.reserve(k == 0 ? expected : expected / parts);
+    build_small_pairs(p, box, n * k / parts, n * (k + 1) / parts, out);
   }
   void finish_build(const Particles<D>& p, const Box<D>& box) {
     Block new_small, new_large;
