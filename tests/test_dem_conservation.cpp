@@ -182,15 +182,19 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(two_threads_agree_with_one_to_round_off, T, Dims) 
   // spilled and added after the join in a fixed order. So two threads repeat
   // themselves bit for bit, and differ from one thread only by the order of
   // force sums (round-off), with momentum still conserved. The repeat times
-  // the parts of its steps (time_phases), which must leave it bitwise the same.
+  // the parts of its steps (time_phases), which must leave it bitwise the
+  // same; so must waiting at the first barrier on every step (overlap_phases
+  // off) rather than only on those that rebuild the list.
   auto one = periodic_gas<D>(21, 0.1);
   auto two = periodic_gas<D>(21, 0.1);
   auto again = periodic_gas<D>(21, 0.1);
-  two.threads = again.threads = 2;
+  auto waiting = periodic_gas<D>(21, 0.1);
+  two.threads = again.threads = waiting.threads = 2;
   again.time_phases = true;
+  waiting.overlap_phases = false;
   const auto p0 = momentum<D>(two);
   const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < 3000; ++k) one.step(), two.step(), again.step();
+  for (int k = 0; k < 3000; ++k) one.step(), two.step(), again.step(), waiting.step();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // One entry a thread, each part timed, none longer than the whole loop.
   BOOST_TEST_REQUIRE(again.phases().size() == 2u);
@@ -206,13 +210,21 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(two_threads_agree_with_one_to_round_off, T, Dims) 
     BOOST_TEST(sum <= wall);
   }
   BOOST_TEST(two.phases().empty());  // not timed
-  double worst = 0, repeat = 0;
+  double worst = 0, repeat = 0, waited = 0;
   for (std::size_t i = 0; i < one.p.size(); ++i) {
     worst = std::max(worst, (one.unwrapped(i) - two.unwrapped(i)).norm());
     repeat = std::max(repeat, (two.unwrapped(i) - again.unwrapped(i)).norm());
+    waited = std::max(waited, (two.unwrapped(i) - waiting.unwrapped(i)).norm());
   }
-  BOOST_TEST_MESSAGE("D=" << D << " one vs two threads " << worst << ", two vs two " << repeat);
+  BOOST_TEST_MESSAGE("D=" << D << " one vs two threads " << worst << ", two vs two " << repeat << ", overlapped on "
+                          << two.overlapped_steps << " of 3000 steps (" << two.rebuilds() << " rebuilds)");
   BOOST_TEST(repeat == 0.0);
+  BOOST_TEST(waited == 0.0);
+  BOOST_TEST(waiting.overlapped_steps == 0u);
+  // Every step overlapped but the first (no prediction after the reset)
+  // and those that rebuilt the list (rebuilds() counts the reset's too).
+  BOOST_TEST(two.overlapped_steps + two.rebuilds() >= 3000u);
+  BOOST_TEST(two.overlapped_steps + two.rebuilds() <= 3001u);
   BOOST_TEST(worst < 1e-9);
   double scale = 0;
   for (std::size_t i = 0; i < two.p.size(); ++i) scale += two.p.mass[i] * two.p.v[i].norm();

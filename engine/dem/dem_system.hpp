@@ -29,9 +29,11 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -103,6 +105,12 @@ class DemSystem {
   // Whether step() times its parts on each thread (phases): seven clock
   // reads a thread and step, for the benchmarks; results are unchanged.
   bool time_phases = false;
+  // Whether, on several threads, a step that is known to need no list
+  // rebuild lets each thread go on from its integration to the pairs among
+  // its own beads without waiting for the others (see step()). Off: every
+  // step waits at the barrier; results are bitwise the same either way.
+  bool overlap_phases = true;
+  std::uint64_t overlapped_steps = 0;  // steps taken that way, for tests and benchmarks
   // The wall motion's parameters and state (RotatingWalls: centre, omega, the
   // reference positions and the work done by the walls). The rotation angle
   // is omega * steps * dt: whoever starts the rotation sets steps = 0.
@@ -127,6 +135,7 @@ class DemSystem {
   // positions at the current angle, and wall beads get the solid-body
   // velocity and spin.
   void reset() {
+    prediction_ = {};
     pairs.small.clear();
     pairs.large.clear();
     if constexpr (Walls::moves) {
@@ -151,11 +160,26 @@ class DemSystem {
   // beads' pairs when there are any are done by one thread behind a barrier
   // of their own. The sums of the threads are added in thread order, so a
   // run is reproducible for a given thread count.
+  //
+  // The first barrier is there for the rebuild decision and for the pairs
+  // whose j another thread integrates (boundary pairs). The second half
+  // kick already knows, to the bit, where each bead will be after the next
+  // drift, so it decides the next step's rebuild (prediction_). When no
+  // rebuild is due, a thread computes the pairs among its own beads first
+  // and waits only for the others' integration before its boundary pairs:
+  // the thread with the dense base, little to integrate and the most
+  // contacts, no longer sits at the barrier while the other integrates.
+  // Each thread takes its own pairs before its boundary ones on every
+  // step, so both ways give the same sums.
   void step() {
     const int T = step_threads();
     if (sums_.size() < std::size_t(T)) sums_.resize(T);
     if (time_phases && phases_.size() < std::size_t(T)) phases_.resize(T);
     const Rotation rot = rotation();
+    const bool overlap = T > 1 && overlap_phases && prediction_current() && !prediction_.rebuild && forces_prepared(T);
+    const bool predict = T > 1 && !Walls::moves;  // moving walls: no prediction, every step waits
+    drifted_.store(0, std::memory_order_relaxed);
+    bool mispredicted = false;
 #pragma omp parallel num_threads(T) if (T > 1)
     {
       const int t = T > 1 ? omp_get_thread_num() : 0;
@@ -168,21 +192,35 @@ class DemSystem {
       const bool prepared = forces_prepared(T);
       kick_drift(t, T, rot, mine);
       clock.lap(lapped.integrate);
-#pragma omp barrier
-      clock.lap(lapped.wait_positions);
-      bool need_rebuild = false;
-      for (int k = 0; k < T; ++k) need_rebuild = need_rebuild || sums_[k].need_rebuild;
-      if (need_rebuild || !prepared) {
-        if (need_rebuild) rebuild(t, T);
-#pragma omp single
-        {
-          for (int k = 0; k < T; ++k) dissipated_.frozen += sums_[k].frozen;  // beads freeze only with a rebuild
-          prepare_forces(T);
+      if (overlap) {
+        drifted_.fetch_add(1, std::memory_order_release);
+        own_pair_forces(t, true);
+        clock.lap(lapped.forces);
+        while (drifted_.load(std::memory_order_acquire) < T) {
         }
+        clock.lap(lapped.wait_positions);
+        bool need_rebuild = false;
+        for (int k = 0; k < T; ++k) need_rebuild = need_rebuild || sums_[k].need_rebuild;
+        if (need_rebuild && t == 0) mispredicted = true;
+        boundary_pair_forces(t, true);
+        clock.lap(lapped.forces);
+      } else {
+#pragma omp barrier
+        clock.lap(lapped.wait_positions);
+        bool need_rebuild = false;
+        for (int k = 0; k < T; ++k) need_rebuild = need_rebuild || sums_[k].need_rebuild;
+        if (need_rebuild || !prepared) {
+          if (need_rebuild) rebuild(t, T);
+#pragma omp single
+          {
+            for (int k = 0; k < T; ++k) dissipated_.frozen += sums_[k].frozen;  // beads freeze only with a rebuild
+            prepare_forces(T);
+          }
+        }
+        clock.lap(lapped.rebuild);
+        thread_forces(t, T, true);
+        clock.lap(lapped.forces);
       }
-      clock.lap(lapped.rebuild);
-      thread_forces(t, T, true);
-      clock.lap(lapped.forces);
 #pragma omp barrier
       clock.lap(lapped.wait_forces);
       if (pairs.large.pairs.empty()) {
@@ -191,10 +229,19 @@ class DemSystem {
 #pragma omp single
         finish_forces(T, true);
       }
-      kick(t, T, rot, mine);
+      kick(t, T, rot, mine, predict);
       clock.lap(lapped.finish);
       if (time_phases) phases_[t] += lapped;
     }
+    // The prediction is exact: only positions, velocities or forces changed
+    // between steps without reset() (which forgets it) can defeat it, and
+    // then the step just taken used a stale list.
+    if (mispredicted)
+      throw std::logic_error("DemSystem::step: a bead moved past the skin on a step predicted to need no list "
+                             "rebuild; positions or velocities were changed between steps without reset()");
+    overlapped_steps += overlap;
+    prediction_ = {predict, steps + 1, false, dt, gravity, pairs.skin, sticky_plane};
+    for (int k = 0; k < T; ++k) prediction_.rebuild = prediction_.rebuild || sums_[k].rebuild_next;
     if constexpr (Walls::moves) {
       double wall_work = 0.0;
       for (int k = 0; k < T; ++k) wall_work += sums_[k].wall_work;
@@ -310,6 +357,7 @@ class DemSystem {
     pairs.images.set(box);
     workspaces_.clear();
     split_ = {};
+    prediction_ = {};
   }
 
  private:
@@ -331,9 +379,11 @@ class DemSystem {
 
   // The beads' split between threads (split_beads), for the force loop and
   // the integration: bead ranges own[t] and their first pairs first[t], made
-  // at list build number `builds`.
+  // at list build number `builds`; boundary[t]: the indices of thread t's
+  // pairs whose j another thread owns.
   struct BeadSplit {
     std::vector<std::size_t> own, first;
+    std::vector<std::vector<std::uint32_t>> boundary;
     std::size_t builds = std::size_t(-1);
   };
   BeadSplit split_;
@@ -457,11 +507,44 @@ class DemSystem {
   // in thread order so that a run is reproducible for a given thread count.
   struct ThreadSums {
     bool need_rebuild = false;
+    bool rebuild_next = false;  // the next step will need a rebuild (kick's prediction)
     double frozen = 0.0;     // kinetic energy of beads frozen on the sticky plane
     double wall_work = 0.0;       // moving walls: work on the beads in the first half
     double wall_work_kick = 0.0;  // and in the second
   };
   std::vector<ThreadSums> sums_;
+
+  // The last step's prediction for the next (kick): made on several
+  // threads for step number `steps`, with the settings it used (a scene
+  // that tilts gravity between steps makes it stale); forgotten by reset()
+  // and restore().
+  struct RebuildPrediction {
+    bool valid = false;
+    std::uint64_t steps = 0;
+    bool rebuild = false;
+    double dt = 0.0;
+    Vec gravity = Vec::Zero();
+    double skin = 0.0;
+    bool sticky_plane = false;
+  };
+  RebuildPrediction prediction_;
+  bool prediction_current() const {
+    const RebuildPrediction& q = prediction_;
+    return q.valid && q.steps == steps && q.dt == dt && q.gravity == gravity && q.skin == pairs.skin &&
+           q.sticky_plane == sticky_plane;
+  }
+  // How many threads have integrated their beads this step (the overlapped
+  // step's wait before the boundary pairs). Copies start at zero.
+  struct DriftCount {
+    std::atomic<int> n{0};
+    DriftCount() = default;
+    DriftCount(const DriftCount&) {}
+    DriftCount& operator=(const DriftCount&) { return *this; }
+    void store(int v, std::memory_order o) { n.store(v, o); }
+    void fetch_add(int v, std::memory_order o) { n.fetch_add(v, o); }
+    int load(std::memory_order o) const { return n.load(o); }
+  };
+  alignas(64) DriftCount drifted_;
   std::vector<StepPhases> phases_;  // summed over the timed steps, a thread each
 
   // A thread's clock for time_phases: lap(x) adds the time since the last
@@ -561,11 +644,19 @@ class DemSystem {
     if (need_rebuild) sums.need_rebuild = true;
   }
 
-  // Second half kick for thread t's beads, with the new forces.
-  void kick(int t, int T, const Rotation& rot, ThreadSums& sums) {
+  // Second half kick for thread t's beads, with the new forces. With
+  // `predict`, also whether the next step's kick_drift will call for a
+  // rebuild: the same expressions on the same values, so the same answer
+  // to the bit (static walls only: they never call for one).
+  void kick(int t, int T, const Rotation& rot, ThreadSums& sums, bool predict = false) {
     const auto [x, v, w, f, torque, inv_mass, inv_inertia, radius] = bead_arrays();
     const double h = 0.5 * dt, step_dt = dt;
     const Vec g = gravity;
+    const double max_disp2 = 0.25 * pairs.skin * pairs.skin;
+    const bool sticky = sticky_plane;
+    constexpr int vz = Dim<D>::vertical;
+    const Vec* const x_built = x_built_.data();
+    bool rebuild_next = false;
     for (std::ptrdiff_t i = bead_begin(t, T), end = bead_begin(t + 1, T); i < end; ++i) {
       const double im = inv_mass[i];
       if (im == 0.0) {
@@ -578,14 +669,22 @@ class DemSystem {
       }
       v[i] += h * (f[i] * im + g);
       if constexpr (Friction) w[i] += h * (torque[i] * inv_inertia[i]);
+      if (predict) {
+        const Vec a = f[i] * im + g;
+        const Vec xi = x[i] + step_dt * (v[i] + h * a);
+        if ((xi - x_built[i]).squaredNorm() > max_disp2 ||
+            (sticky && p.type[i] == BeadType::flowing && xi[vz] <= radius[i]))
+          rebuild_next = true;
+      }
     }
+    if (rebuild_next) sums.rebuild_next = true;
   }
 
-  // Pairs [m_begin, m_end) of a block. They are sorted by i: bead i's force
-  // is accumulated in registers over the run of its pairs. Forces on beads
-  // at or above own_end belong to another thread: they go to ws.spill and
-  // are added once every thread's loop is done (gather_forces or
-  // finish_forces).
+  // Pairs of a block (which ones: `select`, below). They are sorted by i:
+  // bead i's force is accumulated in registers over the run of its pairs.
+  // Forces on beads at or above own_end belong to another thread: they go
+  // to ws.spill and are added once every thread's loop is done
+  // (gather_forces or finish_forces).
   //
   // In batches of up to Batch::capacity pairs that touch or touched at the
   // last step (about half of a dense bed's listed pairs are only within the
@@ -597,9 +696,26 @@ class DemSystem {
   // corrections of the contacts that begin or end. Results are bitwise those
   // of the one-contact loop it replaced, at 1.18x its speed (one thread,
   // thin incline, in-process figures).
-  template <class Block>
-  void block_forces(Block& block, bool correct_crossings, std::size_t m_begin, std::size_t m_end,
-                    std::size_t own_end, Workspace& ws) {
+  //
+  // Which pairs it takes: with Select = PairRange, the block's pairs
+  // [from, to); OwnPairs, those of them whose j is below own_end (a
+  // thread's pairs among its own beads); ListedPairs, the pairs
+  // list[from..to) (a thread's boundary pairs).
+  struct PairRange {
+    static constexpr bool skips_boundary = false;
+    std::size_t operator[](std::size_t k) const { return k; }
+  };
+  struct OwnPairs : PairRange {
+    static constexpr bool skips_boundary = true;
+  };
+  struct ListedPairs {
+    static constexpr bool skips_boundary = false;
+    const std::uint32_t* list;
+    std::size_t operator[](std::size_t k) const { return list[k]; }
+  };
+  template <class Block, class Select = PairRange>
+  void block_forces(Block& block, bool correct_crossings, std::size_t from, std::size_t to,
+                    std::size_t own_end, Workspace& ws, Select select = {}) {
     using Batch = ContactBatch<D, Friction>;
     constexpr std::size_t capacity = Batch::capacity;
     const auto& shift = pairs.images.shift;
@@ -624,10 +740,13 @@ class DemSystem {
       f[i] += fi;
       if constexpr (Friction) torque[i] += ti;
     };
-    for (std::size_t m = m_begin; m < m_end;) {
+    for (std::size_t q = from; q < to;) {
       std::size_t count = 0;
-      for (; m < m_end && count < capacity; ++m) {
+      for (; q < to && count < capacity; ++q) {
+        const std::size_t m = select[q];
         const auto pr = listed[m];
+        if constexpr (Select::skips_boundary)
+          if (pr.j >= own_end) continue;
         const Vec dx = x[pr.i] - (x[pr.j] + shift[pr.image]);
         const double r2 = dx.squaredNorm();
         const double rsum = radius[pr.i] + radius[pr.j];
@@ -787,6 +906,13 @@ class DemSystem {
                                          [](const auto& pr, std::size_t i) { return pr.i < i; }) -
                         small.pairs.begin();
     }
+    split_.boundary.resize(T);
+    for (int t = 0; t < T; ++t) {
+      auto& list = split_.boundary[t];
+      list.clear();
+      for (std::size_t k = split_.first[t]; k < split_.first[t + 1]; ++k)
+        if (small.pairs[k].j >= split_.own[t + 1]) list.push_back(std::uint32_t(k));
+    }
     split_.builds = pairs.builds;
   }
   // Weights measured on the thin incline, two threads (perf samples per
@@ -827,18 +953,34 @@ class DemSystem {
   }
 
   // Thread t's part of the force evaluation: its beads' forces zeroed, then
-  // the pairs of the small block that its beads lead.
+  // the pairs of the small block that its beads lead, on several threads
+  // those among its own beads before its boundary pairs.
   void thread_forces(int t, int T, bool correct_crossings) {
-    auto& small = pairs.small;
-    workspaces_[t].spill.clear();  // read by the other threads after the last step's forces
-    workspaces_[t].impulses.clear();
     if (T == 1) {
+      auto& small = pairs.small;
+      workspaces_[0].spill.clear();
+      workspaces_[0].impulses.clear();
       zero_forces(0, p.size());
       block_forces(small, correct_crossings, 0, small.pairs.size(), p.size(), workspaces_[0]);
       return;
     }
+    own_pair_forces(t, correct_crossings);
+    boundary_pair_forces(t, correct_crossings);
+  }
+  // Thread t's beads' forces zeroed and its pairs among its own beads: they
+  // read only beads that it integrates itself.
+  void own_pair_forces(int t, bool correct_crossings) {
+    Workspace& ws = workspaces_[t];
+    ws.spill.clear();  // read by the other threads after the last step's forces
+    ws.impulses.clear();
     zero_forces(split_.own[t], split_.own[t + 1]);
-    block_forces(small, correct_crossings, split_.first[t], split_.first[t + 1], split_.own[t + 1], workspaces_[t]);
+    block_forces(pairs.small, correct_crossings, split_.first[t], split_.first[t + 1], split_.own[t + 1], ws, OwnPairs{});
+  }
+  // Thread t's pairs whose j another thread owns (and integrates).
+  void boundary_pair_forces(int t, bool correct_crossings) {
+    const auto& list = split_.boundary[t];
+    block_forces(pairs.small, correct_crossings, 0, list.size(), split_.own[t + 1], workspaces_[t],
+                 ListedPairs{list.data()});
   }
 
   // Thread t's share of finish_forces when there is no large block: the

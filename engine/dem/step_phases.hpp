@@ -10,9 +10,11 @@ namespace granseg {
 // the others waiting for it, so it counts on every thread.
 struct StepPhases {
   double integrate = 0;       // first half kick and drift
-  double wait_positions = 0;  // barrier: every position is needed by the forces
+  double wait_positions = 0;  // barrier: every position is needed by the forces (on a step
+                              // overlapped, DemSystem::step: the wait for the others' beads
+                              // before the boundary pairs)
   double rebuild = 0;         // list rebuild and thread split, when due
-  double forces = 0;          // the pairs this thread leads
+  double forces = 0;          // the pairs this thread leads (both parts when overlapped)
   double wait_forces = 0;     // barrier: every force is needed by the second kick
   double finish = 0;          // spilled forces, corrections, second half kick
   StepPhases& operator+=(const StepPhases& o) {
