@@ -178,7 +178,7 @@ class DemSystem {
     const Rotation rot = rotation();
     const bool overlap = T > 1 && overlap_phases && prediction_current() && !prediction_.rebuild && forces_prepared(T);
     const bool predict = T > 1 && !Walls::moves;  // moving walls: no prediction, every step waits
-    drifted_.store(0, std::memory_order_relaxed);
+    drifted_.n.store(0, std::memory_order_relaxed);
     bool mispredicted = false;
 #pragma omp parallel num_threads(T) if (T > 1)
     {
@@ -193,10 +193,10 @@ class DemSystem {
       kick_drift(t, T, rot, mine);
       clock.lap(lapped.integrate);
       if (overlap) {
-        drifted_.fetch_add(1, std::memory_order_release);
+        drifted_.n.fetch_add(1, std::memory_order_release);
         own_pair_forces(t, true);
         clock.lap(lapped.forces);
-        while (drifted_.load(std::memory_order_acquire) < T) {
+        while (drifted_.n.load(std::memory_order_acquire) < T) {
         }
         clock.lap(lapped.wait_positions);
         bool need_rebuild = false;
@@ -540,9 +540,6 @@ class DemSystem {
     DriftCount() = default;
     DriftCount(const DriftCount&) {}
     DriftCount& operator=(const DriftCount&) { return *this; }
-    void store(int v, std::memory_order o) { n.store(v, o); }
-    void fetch_add(int v, std::memory_order o) { n.fetch_add(v, o); }
-    int load(std::memory_order o) const { return n.load(o); }
   };
   alignas(64) DriftCount drifted_;
   std::vector<StepPhases> phases_;  // summed over the timed steps, a thread each
@@ -648,7 +645,7 @@ class DemSystem {
   // `predict`, also whether the next step's kick_drift will call for a
   // rebuild: the same expressions on the same values, so the same answer
   // to the bit (static walls only: they never call for one).
-  void kick(int t, int T, const Rotation& rot, ThreadSums& sums, bool predict = false) {
+  void kick(int t, int T, const Rotation& rot, ThreadSums& sums, bool predict) {
     const auto [x, v, w, f, torque, inv_mass, inv_inertia, radius] = bead_arrays();
     const double h = 0.5 * dt, step_dt = dt;
     const Vec g = gravity;
@@ -667,10 +664,10 @@ class DemSystem {
         }
         continue;
       }
-      v[i] += h * (f[i] * im + g);
+      const Vec a = f[i] * im + g;
+      v[i] += h * a;
       if constexpr (Friction) w[i] += h * (torque[i] * inv_inertia[i]);
       if (predict) {
-        const Vec a = f[i] * im + g;
         const Vec xi = x[i] + step_dt * (v[i] + h * a);
         if ((xi - x_built[i]).squaredNorm() > max_disp2 ||
             (sticky && p.type[i] == BeadType::flowing && xi[vz] <= radius[i]))
