@@ -29,7 +29,7 @@ template <int D>
 using System = DemSystem<D, ConstantCollisionTime, true>;
 
 // A dense periodic gas with friction (every direction periodic), some wall
-// beads, one large bead (the large-pair block) and Morton reordering at
+// beads, one large bead (the large-pair block) and bead reordering at
 // every list build, so that every part of the state is exercised.
 template <int D>
 System<D> periodic_gas(std::uint64_t seed) {

@@ -135,7 +135,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(wall_beads_never_move, T, Dims) {
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(reordering_beads_changes_nothing, T, Dims) {
   constexpr int D = T::value;
-  // Morton reordering at every list build renumbers beads and pairs; matched
+  // Reordering (by cell) at every list build renumbers beads and pairs; matched
   // by id, the trajectories must equal those of the unsorted run (the order
   // of force sums changes, so agreement is to round-off).
   auto a = periodic_gas<D>(13, 0.01);

@@ -116,8 +116,8 @@ class DemSystem {
   // is omega * steps * dt: whoever starts the rotation sets steps = 0.
   Walls walls{};
 
-  // Beads are reordered along a Morton curve every this many list builds, so
-  // that neighbours in space are neighbours in memory (0: never). Whoever
+  // Beads are reordered by cell, row by row, every this many list builds, so
+  // that neighbours in space are neighbours in memory (0: never; reorder()). Whoever
   // follows beads by index re-finds them by id when `reorders` changes.
   std::size_t sort_every_builds = 0;
   std::uint64_t reorders = 0;
@@ -468,25 +468,33 @@ class DemSystem {
     }
   }
 
-  static std::uint64_t morton(const std::array<std::uint32_t, D>& c) {
-    constexpr int bits = D == 2 ? 31 : 21;
-    std::uint64_t key = 0;
-    for (int b = 0; b < bits; ++b)
-      for (int k = 0; k < D; ++k) key |= std::uint64_t((c[k] >> b) & 1u) << (b * D + k);
-    return key;
-  }
-
   void reorder() {
     const std::size_t n = p.size();
     if (n < 2) return;
-    Vec lo = p.x[0];
-    for (const auto& x : p.x) lo = lo.cwiseMin(x);
+    Vec lo = p.x[0], hi = p.x[0];
+    for (const auto& x : p.x) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
     const double cell = 2.0 * p.radius[n / 2] + pairs.skin;
+    // Row-major cell order, the bed's longest axis slowest: the force loop
+    // walks i in order, and a bead's partners j > i lie within about two
+    // planes of cells ahead, so the beads it revisits stay in cache. A
+    // Morton order, used before, sends the pairs across its coarse block
+    // faces far ahead in memory: on the 70,416-bead incline the force
+    // loop missed the cache on x[j], v[j] and f[j] (perf samples), and
+    // this order made the whole process 0.77x the time (one thread).
+    std::array<int, D> axis;
+    for (int k = 0; k < D; ++k) axis[k] = k;
+    std::stable_sort(axis.begin(), axis.end(), [&](int a, int b) { return hi[a] - lo[a] < hi[b] - lo[b]; });
+    std::array<std::uint64_t, D> stride;
+    std::uint64_t m = 1;
+    for (int k = 0; k < D; ++k) {
+      stride[axis[k]] = m;
+      m *= static_cast<std::uint64_t>((hi[axis[k]] - lo[axis[k]]) / cell) + 1;
+    }
     std::vector<std::uint64_t> key(n);
     for (std::size_t i = 0; i < n; ++i) {
-      std::array<std::uint32_t, D> c;
-      for (int k = 0; k < D; ++k) c[k] = static_cast<std::uint32_t>((p.x[i][k] - lo[k]) / cell);
-      key[i] = morton(c);
+      std::uint64_t c = 0;
+      for (int k = 0; k < D; ++k) c += static_cast<std::uint64_t>((p.x[i][k] - lo[k]) / cell) * stride[k];
+      key[i] = c;
     }
     std::vector<std::uint32_t> order(n), new_index(n);
     for (std::uint32_t k = 0; k < n; ++k) order[k] = k;
@@ -877,8 +885,8 @@ class DemSystem {
   // uninterrupted one. Made once per build. Measured on the thin incline:
   // halves by pair count left the thread with the base (dense, all in
   // contact) 1.7x the other's force work, and halves by bead index left the
-  // other thread 4x the integration (the base's wall beads come first in the
-  // Morton order).
+  // other thread 4x the integration (the base's wall beads come first in
+  // bead order).
   void split_beads(int T) {
     const auto& small = pairs.small;
     const std::size_t n = p.size(), m = small.pairs.size();
