@@ -153,7 +153,16 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(reordering_beads_changes_nothing, T, Dims) {
     worst = std::max(worst, (a.unwrapped(i) - b.unwrapped(k)).norm());
   }
   BOOST_TEST(permuted);
-  BOOST_TEST_MESSAGE("D=" << D << " reorders " << b.reorders << ", worst difference " << worst);
+  // What the reordering is for: partners near in memory. In row-major cell
+  // order a pair not across a periodic face spans at most about a plane of
+  // cells (1/6 of this gas in 3D, 1/12 in 2D); a Morton order's pairs across
+  // its coarsest split span about half the beads.
+  std::size_t span = 0;
+  for (const auto& pr : b.pairs.small.pairs)
+    if (pr.image == ImageShifts<D>::none) span = std::max<std::size_t>(span, pr.j - pr.i);
+  BOOST_TEST(span < b.p.size() / 4);
+  BOOST_TEST_MESSAGE("D=" << D << " reorders " << b.reorders << ", worst difference " << worst << ", widest pair "
+                          << span << " of " << b.p.size() << " beads");
   BOOST_TEST(worst < 1e-9);
 }
 

@@ -116,9 +116,10 @@ class DemSystem {
   // is omega * steps * dt: whoever starts the rotation sets steps = 0.
   Walls walls{};
 
-  // Beads are reordered by cell, row by row, every this many list builds, so
-  // that neighbours in space are neighbours in memory (0: never; reorder()). Whoever
-  // follows beads by index re-finds them by id when `reorders` changes.
+  // Beads are reordered by cell, row by row (reorder()), every this many
+  // list builds, so that neighbours in space are neighbours in memory (0:
+  // never). Whoever follows beads by index re-finds them by id when
+  // `reorders` changes.
   std::size_t sort_every_builds = 0;
   std::uint64_t reorders = 0;
 
