@@ -154,9 +154,10 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(reordering_beads_changes_nothing, T, Dims) {
   }
   BOOST_TEST(permuted);
   // What the reordering is for: partners near in memory. In row-major cell
-  // order a pair not across a periodic face spans at most about a plane of
-  // cells (1/6 of this gas in 3D, 1/12 in 2D); a Morton order's pairs across
-  // its coarsest split span about half the beads.
+  // order a pair not across a periodic face spans about a plane of cells, a
+  // row and a cell (measured: 46 of these 216 beads in 3D, 13 of 144 in 2D);
+  // a Morton order's pairs across its coarsest split span about half the
+  // beads (108 and 54).
   std::size_t span = 0;
   for (const auto& pr : b.pairs.small.pairs)
     if (pr.image == ImageShifts<D>::none) span = std::max<std::size_t>(span, pr.j - pr.i);
