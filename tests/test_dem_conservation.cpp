@@ -240,3 +240,41 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(two_threads_agree_with_one_to_round_off, T, Dims) 
   for (std::size_t i = 0; i < two.p.size(); ++i) scale += two.p.mass[i] * two.p.v[i].norm();
   BOOST_TEST((momentum<D>(two) - p0).norm() / scale < 1e-13);
 }
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(systems_run_from_the_threads_of_a_callers_parallel_loop, T, Dims) {
+  constexpr int D = T::value;
+  // The validation's flow study makes, resets and steps two systems at once
+  // from the threads of its own parallel loop. Each must run as it would
+  // alone on one thread: the rebuild's team constructs would otherwise bind
+  // to the caller's team (a crash, before they were made conditional), and
+  // a system asked for two threads would spin-wait for a second thread that
+  // a nested region does not get, so there it runs on one.
+  constexpr int steps = 600;
+  std::vector<std::vector<typename Dim<D>::Vec>> alone(2), together(2);
+  std::size_t rebuilds[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    auto sys = periodic_gas<D>(31 + k, 0.1);
+    for (int s = 0; s < steps; ++s) sys.step();
+    for (std::size_t i = 0; i < sys.p.size(); ++i) alone[k].push_back(sys.unwrapped(i));
+  }
+  int team = 0;
+#pragma omp parallel num_threads(2)
+  {
+    const int k = omp_get_thread_num();
+#pragma omp single
+    team = omp_get_num_threads();
+    auto sys = periodic_gas<D>(31 + k, 0.1);
+    sys.threads = 2;
+    for (int s = 0; s < steps; ++s) sys.step();
+    for (std::size_t i = 0; i < sys.p.size(); ++i) together[k].push_back(sys.unwrapped(i));
+    rebuilds[k] = sys.rebuilds();
+  }
+  BOOST_TEST_REQUIRE(team == 2);
+  for (int k = 0; k < 2; ++k) {
+    BOOST_TEST(rebuilds[k] > 2u);  // the steps rebuilt the list, not only the reset
+    BOOST_TEST_REQUIRE(together[k].size() == alone[k].size());
+    double worst = 0;
+    for (std::size_t i = 0; i < alone[k].size(); ++i) worst = std::max(worst, (alone[k][i] - together[k][i]).norm());
+    BOOST_TEST(worst == 0.0);
+  }
+}

@@ -448,25 +448,37 @@ class DemSystem {
   }
 
   // Called by every thread of a team of T (thread t), or with the defaults
-  // outside a parallel region. The team shares the pair search, two thirds
-  // of a rebuild's time (thin incline, 5,000 steps: 0.106 of 0.158 s on one
+  // by one thread. The team shares the pair search, two thirds of a
+  // rebuild's time (thin incline, 5,000 steps: 0.106 of 0.158 s on one
   // thread; the rebuild took 0.143 s on two); the rest is one thread's.
+  // With T = 1 it uses no OpenMP construct: an orphaned single or barrier
+  // binds to whatever team the caller is in (the validation's flow study
+  // resets two systems at once from the threads of its own loop, and
+  // crashed in here when these were unconditional).
   void rebuild(int t = 0, int T = 1) {
-#pragma omp single
-    {
-      if (sticky_plane) account_wall_pairs();
-      wrap();
-      pairs.drop_stateless();  // before reorder(): renumbers the contacts only
-      if (sort_every_builds && pairs.builds % sort_every_builds == 0) reorder();
-      pairs.begin_build(p, box, T);
+    if (T == 1) {
+      begin_rebuild(1);
+      pairs.list_small_part(p, box, 0);
+      finish_rebuild();
+      return;
     }
+#pragma omp single
+    begin_rebuild(T);
     pairs.list_small_part(p, box, t);
 #pragma omp barrier
 #pragma omp single
-    {
-      pairs.finish_build(p, box);
-      x_built_ = p.x;
-    }
+    finish_rebuild();
+  }
+  void begin_rebuild(int T) {
+    if (sticky_plane) account_wall_pairs();
+    wrap();
+    pairs.drop_stateless();  // before reorder(): renumbers the contacts only
+    if (sort_every_builds && pairs.builds % sort_every_builds == 0) reorder();
+    pairs.begin_build(p, box, T);
+  }
+  void finish_rebuild() {
+    pairs.finish_build(p, box);
+    x_built_ = p.x;
   }
 
   void reorder() {
@@ -929,8 +941,12 @@ class DemSystem {
   static constexpr double kBeadWeight = 2.0;     // of integrating a moving bead
 
   // The thread count of a step: one for small systems, where the threads
-  // would cost more than they save.
-  int step_threads() const { return threads > 1 && pairs.small.pairs.size() > 64 * std::size_t(threads) ? threads : 1; }
+  // would cost more than they save, and inside a parallel region of the
+  // caller's (a nested team would get one thread, and the step's barriers
+  // and spin-wait assume `threads`).
+  int step_threads() const {
+    return threads > 1 && pairs.small.pairs.size() > 64 * std::size_t(threads) && !omp_in_parallel() ? threads : 1;
+  }
   // First bead of thread t's range (t = T: the end), from split_ when it is
   // current for T threads, else equal counts.
   std::ptrdiff_t bead_begin(int t, int T) const {
