@@ -260,8 +260,11 @@ std::vector<CollisionPoint> restitution_study() {
 // The steady-flow bed of the study: the paper's thin 3D incline (h_max =
 // 0.112 m, 23 degrees) on 5 d x 5 d instead of 20 d x 20 d (about 490 beads),
 // flowing 5 s from rest: steady after about 2.4 s (cut by MSER) at about
-// 0.45 m/s. Thinner beds (12 d at 24 degrees) stopped or accelerated at
-// some settings, which measures no error.
+// 0.45 m/s when it was set up. Thinner beds (12 d at 24 degrees) stopped or
+// accelerated at some settings, which measures no error. This one is close
+// to arrest too: at 6677b0a seed 1 jammed by t = 4 s (0.0027 m/s) while
+// seed 2 flowed at 0.31 m/s, so the study fails (README, "Set up, test,
+// validate"); a wider bed is the fix.
 SceneDescription study_bed() {
   SceneDescription s = small_incline(3);
   s.slope_deg = 23.0;
