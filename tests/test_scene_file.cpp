@@ -390,7 +390,8 @@ BOOST_AUTO_TEST_CASE(every_shipped_scene_and_sweep_case_parses) {
   for (const auto& entry : fs::recursive_directory_iterator(GRANSEG_EXPERIMENTS_DIR)) {
     if (entry.path().extension() != ".toml") continue;
     const std::string path = entry.path().string();
-    if (entry.path().parent_path().filename() == "sweeps") {
+    const auto folder = entry.path().parent_path().filename();
+    if (folder == "sweeps" || folder == "studies") {  // a figure's sweep, or a study of the numerics
       const Sweep sweep = load_sweep(path);
       for (const auto& c : sweep.cases) {
         try {
