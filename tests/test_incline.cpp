@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/particles.hpp"
 #include "io/lammps_data.hpp"
 
 #include "io/scene_file.hpp"
@@ -84,4 +85,45 @@ BOOST_AUTO_TEST_CASE(prepared_state_round_trips_through_lammps_data) {
   for (const auto& a : data.atoms) walls += a.type == 2;
   BOOST_TEST(js["particles"].get<std::size_t>() == data.atoms.size());
   BOOST_TEST(js["wall_beads"].get<std::size_t>() == walls);
+}
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(a_bed_started_with_bagnolds_profile_starts_at_it, T, Dims) {
+  // incline.start_surface_velocity: at the flow's first snapshot every moving
+  // bead has v_x = u_s [1 - (1 - z/h)^(3/2)] (h the highest moving bead's
+  // top), the wall beads are at rest; with 0 the settled bed starts at rest.
+  constexpr int D = T::value;
+  for (const double us : {0.5, 0.0}) {
+    SceneDescription s = small_bed<D>(25.0);
+    s.incline.start_surface_velocity = us;
+    s.run.duration = 0.01;
+    s.run.snapshot_interval = 0.01;
+    Snapshot first;
+    bool seen = false;
+    RunHooks hooks;
+    hooks.snapshot = [&](const Snapshot& snap) {
+      if (!seen) first = snap, seen = true;
+    };
+    run_incline(s, hooks);
+    BOOST_REQUIRE(seen);
+    BOOST_TEST(first.step == 0u);
+    double h = 0.0;
+    for (std::size_t i = 0; i < first.x.size(); ++i)
+      if (first.type[i] != BeadType::wall) h = std::max(h, first.x[i][2] + first.radius[i]);
+    double worst = 0.0, mean = 0.0;
+    std::size_t moving = 0;
+    for (std::size_t i = 0; i < first.x.size(); ++i) {
+      const double depth = 1.0 - first.x[i][2] / h;
+      const double expected = first.type[i] == BeadType::wall ? 0.0 : us * (1.0 - std::pow(depth, 1.5));
+      worst = std::max(worst, std::abs(first.v[i][0] - expected));
+      if (first.type[i] != BeadType::wall) mean += first.v[i][0], ++moving;
+    }
+    BOOST_TEST_MESSAGE("D=" << D << " u_s " << us << ": mean v_x " << mean / double(moving) << ", worst error "
+                            << worst);
+    if (us > 0) {  // set exactly; its mean is 0.6 u_s for a uniform bed
+      BOOST_TEST(worst < 1e-12);
+      BOOST_TEST(mean / double(moving) > 0.5 * us);
+    } else {  // the settled bed's residual motion only
+      BOOST_TEST(std::abs(mean / double(moving)) < 0.01);
+    }
+  }
 }

@@ -165,6 +165,11 @@ std::vector<SchemaKey> make_schema() {
            left_open(0, 1000), "give up settling the bed after this [s]"),
       real("incline.settle_kinetic_energy", [](auto& s) -> auto& { return s.incline.settle_kinetic_energy; },
            open(0, inf), "the bed is settled below this kinetic energy per bead [J]"),
+      real("incline.start_surface_velocity", [](auto& s) -> auto& { return s.incline.start_surface_velocity; },
+           closed(0, 100),
+           "0 = the flow starts from rest (the paper); > 0: every moving bead starts with v_x = u_s [1 - (1 - "
+           "z/h)^(3/2)] (Bagnold's profile; z its centre's height, h the highest moving bead's top) of this "
+           "surface velocity u_s [m/s]"),
       enumeration("incline.fill", [](auto& s) -> auto& { return s.incline.fill; }, {"dem", "hybrid"},
                   "how the random placement falls into a bed: dem (DEM throughout) or hybrid (event-driven hard "
                   "spheres with the same e and the TC model at t_c until the collision rate per falling bead "

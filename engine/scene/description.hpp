@@ -69,6 +69,10 @@ struct InclineParams {
   double fill_height_factor = 2.5;   // random placement box height / target thickness
   double settle_max_time = 3.0;      // [s] give up settling after this
   double settle_kinetic_energy = 1e-7;  // [J per bead] settled below this
+  // [m/s] 0: the bed starts flowing from rest, as in the paper. > 0: the
+  // moving beads start with Bagnold's profile of this surface velocity, so
+  // that a bed close to arrest cannot jam before it has started.
+  double start_surface_velocity = 0.0;
   // dem: the fall is DEM from the start. hybrid: event-driven hard spheres
   // (same e, TC model with t_c) until contacts start to last, then DEM.
   InclineFill fill = InclineFill::dem;

@@ -1,6 +1,7 @@
 #include "scene/incline.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -372,6 +373,25 @@ class Incline : public FlowScene<Incline<Sys>, Sys, FlowState<Sys::dimension>> {
     sys_.time = 0.0;
     sys_.steps = 0;
   }
+
+  // incline.start_surface_velocity > 0: v_x = u_s [1 - (1 - z/h)^(3/2)] for
+  // every moving bead (the steady profile of a thick bed, Silbert et al.,
+  // Phys. Rev. E 64, 051302 (2001)), the other components and the spins
+  // kept (zero after the settle).
+  void start_bagnold_profile() {
+    const double us = s_.incline.start_surface_velocity;
+    if (us == 0.0) return;
+    auto& p = sys_.p;
+    double h = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!p.is_wall(i)) h = std::max(h, p.x[i][D - 1] + p.radius[i]);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!p.is_wall(i)) {
+        const double depth = std::clamp(1.0 - p.x[i][D - 1] / h, 0.0, 1.0);
+        p.v[i][0] = us * (1.0 - depth * std::sqrt(depth));
+      }
+    sys_.reset();  // forces and the step's prediction anew (the tangential springs start from zero)
+  }
 };
 
 }  // namespace
@@ -424,6 +444,7 @@ void Incline<Sys>::sample() {
 template <class Sys>
 void Incline<Sys>::begin_flow() {
   tilt();
+  start_bagnold_profile();
   this->start_flow_state();
   const auto& p = sys_.p;
   for (std::size_t i = 0; i < p.size(); ++i)
