@@ -21,7 +21,7 @@ do for [format in "png svg"] {
     set terminal svg size 1200,520 enhanced font 'DejaVu Sans,13' linewidth 1.5 background rgb 'white'
   }
   set output outbase.'.'.format
-  set multiplot layout 1,2 title 'Reduced thin 3D incline (5d x 5d, h = 0.112 m, 23 deg): difference from the finest setting'
+  set multiplot layout 1,2 title 'Reduced thin 3D incline (study bed, h = 0.112 m, 23 deg): difference from the finest setting'
   set logscale xy
   set grid
   set format y '10^{%L}'
@@ -30,7 +30,7 @@ do for [format in "png svg"] {
   set ylabel 'mean velocity: relative difference'
   plot datafile skip 1 using ($1 == 1 ? $3 : 1/0):(pos($4)) title 'steps per contact 10, 20, 50' with linespoints pt 7 lc rgb '#d62728', \
        datafile skip 1 using ($1 == 2 ? $3 : 1/0):(pos($4)) title 't_c 4e-4 .. 1e-4 s' with linespoints pt 5 lc rgb '#1f77b4', \
-       datafile skip 1 using ($1 == 3 ? $3 : 1/0):(pos($4)) title 'domain 4d, 5d' with linespoints pt 9 lc rgb '#2ca02c', \
+       datafile skip 1 using ($1 == 3 ? $3 : 1/0):(pos($4)) title 'domain (narrower beds)' with linespoints pt 9 lc rgb '#2ca02c', \
        datafile skip 1 using ($1 == 4 ? $3 : 1/0):(pos($4)) title 'averaging time' with linespoints pt 13 lc rgb '#9467bd', \
        resolution_v title 'resolution (run-to-run noise)' with lines dt 2 lc rgb '#777777'
   set ylabel 'bulk packing fraction: relative difference'

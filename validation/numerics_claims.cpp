@@ -257,19 +257,26 @@ std::vector<CollisionPoint> restitution_study() {
   return out;
 }
 
-// The steady-flow bed of the study: the paper's thin 3D incline (h_max =
-// 0.112 m, 23 degrees) on 5 d x 5 d instead of 20 d x 20 d (about 490 beads),
-// flowing 5 s from rest: steady after about 2.4 s (cut by MSER) at about
-// 0.45 m/s when it was set up. Thinner beds (12 d at 24 degrees) stopped or
-// accelerated at some settings, which measures no error. This one is close
-// to arrest too: at 6677b0a seed 1 jammed by t = 4 s (0.0027 m/s) while
-// seed 2 flowed at 0.31 m/s, so the study fails (README, "Set up, test,
-// validate"); a wider bed is the fix.
+// The bed of the study: the paper's thin 3D incline (h_max = 0.112 m, 23
+// degrees) on 6 d x 6 d instead of 20 d x 20 d (about 700 beads), flowing
+// 5 s from Bagnold's profile with a surface velocity of 0.7 m/s (that of the
+// 20 d x 20 d bed of record in steady flow). From rest, as the paper starts,
+// such a bed starts after a random delay (0.5 to 3 s) or not at all, and is
+// still gaining speed at 5 s: at 6677b0a it jammed from one random bed in six
+// at 5 d x 5 d (seed 1, the study's, 0.0027 m/s) and at 8 d x 8 d (seed 2),
+// not at 6 d x 6 d (experiments/studies/study-bed-width.toml, 2026-12-20).
+// Started flowing, it flows from t = 0 (6 d x 6 d, seed 1: 0.32-0.39 m/s
+// throughout, mean 0.356 m/s; 8 d x 8 d, seed 2, jammed from rest: 0.34-0.42,
+// mean 0.387 m/s), so the study measures the flow, not its start-up. (A
+// 5 d x 5 d bed started so accelerates, to 1.1 m/s: the domain series' coarse
+// end.) Thinner beds (12 d at 24 degrees) stopped or accelerated at some
+// settings, which measures no error.
 SceneDescription study_bed() {
   SceneDescription s = small_incline(3);
   s.slope_deg = 23.0;
-  s.incline.length = s.incline.width = 5;
+  s.incline.length = s.incline.width = 6;
   s.incline.thickness = 0.112;
+  s.incline.start_surface_velocity = 0.7;
   s.tracers.count = 0;
   s.run.duration = 5.0;
   s.run.sample_interval = 0.01;
@@ -279,7 +286,7 @@ SceneDescription study_bed() {
 // The study's series (finest last for steps and domain, first for t_c).
 const std::vector<int> kStepsPerCollision = {10, 20, 50, 100};
 const std::vector<double> kCollisionTimes = {5e-5, 1e-4, 2e-4, 4e-4};
-const std::vector<double> kDomains = {4.0, 5.0, 8.0};
+const std::vector<double> kDomains = {5.0, 6.0, 8.0};
 constexpr int kExtraSeeds = 2;  // the default setting rerun from other random beds: the study's noise
 constexpr double kFlowingVelocity = 0.02;  // [m/s] below this the bed has stopped
 
@@ -492,6 +499,8 @@ void add_convergence_claims(std::vector<Claim>& out) {
     double setting;
     bool velocity;
   };
+  const SceneDescription bed = study_bed();
+  const double width = bed.incline.length, widest = kDomains.back();
   const std::vector<Check> checks = {
       {"convergence-velocity-steps", "steps_per_collision", "mean velocity, 50 against 100 steps per contact", 50, true},
       {"convergence-packing-steps", "steps_per_collision", "bulk packing fraction, 50 against 100 steps per contact",
@@ -500,13 +509,19 @@ void add_convergence_claims(std::vector<Claim>& out) {
        true},
       {"convergence-packing-collision-time", "collision_time", "bulk packing fraction, t_c = 1e-4 s against 5e-5 s",
        1e-4, false},
-      {"convergence-velocity-domain", "domain", "mean velocity, 5 d x 5 d against 8 d x 8 d", 5, true},
-      {"convergence-packing-domain", "domain", "bulk packing fraction, 5 d x 5 d against 8 d x 8 d", 5, false},
+      {"convergence-velocity-domain", "domain",
+       fmt::format("mean velocity, {0:g} d x {0:g} d against {1:g} d x {1:g} d", width, widest), width, true},
+      {"convergence-packing-domain", "domain",
+       fmt::format("bulk packing fraction, {0:g} d x {0:g} d against {1:g} d x {1:g} d", width, widest), width,
+       false},
   };
   for (const auto& c : checks)
     out.push_back({c.id,
-                   "reduced thin 3D incline (5 d x 5 d, h = 0.112 m, 23 degrees, 5 s): relative difference, beyond "
-                   "the run-to-run noise of 3 random beds, of the " + c.words,
+                   fmt::format("reduced thin 3D incline ({0:g} d x {0:g} d, h = {1:g} m, {2:g} degrees, {3:g} s from "
+                               "a surface velocity of {4:g} m/s): relative difference, beyond the run-to-run noise "
+                               "of 3 random beds, of the {5}",
+                               width, bed.incline.thickness, bed.slope_deg, bed.run.duration,
+                               bed.incline.start_surface_velocity, c.words),
                    c.velocity ? "convergence_velocity" : "convergence_packing", "convergence_flow",
                    [c](const Reference& ref) {
                      const FlowStudy& study = flow_study();
