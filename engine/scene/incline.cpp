@@ -1,7 +1,7 @@
 #include "scene/incline.hpp"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -376,8 +376,8 @@ class Incline : public FlowScene<Incline<Sys>, Sys, FlowState<Sys::dimension>> {
 
   // incline.start_surface_velocity > 0: v_x = u_s [1 - (1 - z/h)^(3/2)] for
   // every moving bead (the steady profile of a thick bed, Silbert et al.,
-  // Phys. Rev. E 64, 051302 (2001)), the other components and the spins
-  // kept (zero after the settle).
+  // Phys. Rev. E 64, 051302 (2001)); the other components and the spins
+  // keep the settled bed's residual motion.
   void start_bagnold_profile() {
     const double us = s_.incline.start_surface_velocity;
     if (us == 0.0) return;
