@@ -261,10 +261,11 @@ std::vector<CollisionPoint> restitution_study() {
 // degrees) on 6 d x 6 d instead of 20 d x 20 d (about 700 beads), flowing
 // 5 s from Bagnold's profile with a surface velocity of 0.7 m/s (that of the
 // 20 d x 20 d bed of record in steady flow). From rest, as the paper starts,
-// such a bed starts after a random delay (0.5 to 3 s) or not at all, and is
-// still gaining speed at 5 s: at 6677b0a it jammed from one random bed in six
-// at 5 d x 5 d (seed 1, the study's, 0.0027 m/s) and at 8 d x 8 d (seed 2),
-// not at 6 d x 6 d (experiments/studies/study-bed-width.toml, 2026-12-20).
+// such a bed starts after a random delay (it reached 0.1 m/s after 0.3 to
+// 2.9 s) or not at all, and is still gaining speed at 5 s: with the engine
+// of 6677b0a it jammed from one random bed in six at 5 d x 5 d (seed 1, the
+// study's, 0.0027 m/s) and at 8 d x 8 d (seed 2), not at 6 d x 6 d
+// (experiments/studies/study-bed-width.toml, run at f185e76, 2026-12-20).
 // Started flowing, it flows from t = 0 (6 d x 6 d, seed 1: 0.32-0.39 m/s
 // throughout, mean 0.356 m/s; 8 d x 8 d, seed 2, jammed from rest: 0.34-0.42,
 // mean 0.387 m/s), so the study measures the flow, not its start-up. (A
