@@ -314,8 +314,10 @@ struct FlowStudy {
 };
 
 // Mean of mean_vx over [t_from, t_to] of a flow table, with the standard
-// error from 10 batch means (the samples are correlated over about 0.1 s;
-// batches of 0.25 s and more are close to independent).
+// error from 10 batch means. It understates the error of slow fluctuations:
+// on the 20 d x 20 d beds of record the mean velocity's integrated
+// autocorrelation time is 1.7-2.3 s (scripts/flow_noise.py), longer than
+// these batches, which is why the claims use the run-to-run spread.
 std::pair<double, double> windowed_velocity(const Table& flow, double t_from, double t_to) {
   std::vector<double> v;
   for (const auto& row : flow.rows)
