@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """How noisy a run's mean flow velocity is: the numbers behind the README's
-"What resolving them would take" (the default tier's flow study).
+"What resolving the velocity claims would take" (the default tier's flow
+study).
 
 For each flow.csv (granseg run's t, mean_vx, ... table), over t >= --from:
 the mean of mean_vx, its relative standard deviation, its integrated
