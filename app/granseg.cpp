@@ -310,6 +310,8 @@ nlohmann::json timing_json(const FlowTiming& t) {
           {"loop_seconds", t.seconds},
           {"particle_steps_per_second", t.particle_steps_per_second},
           {"neighbour_rebuilds", t.rebuilds},
+          {"listed_pairs", t.listed_pairs},
+          {"contacts", t.contacts},
           {"thread_phase_seconds", phases}};
 }
 

@@ -76,6 +76,10 @@ struct FlowTiming {
   double seconds = 0;
   double particle_steps_per_second = 0;
   std::size_t rebuilds = 0;
+  // At the end of the timed steps: the pairs listed (within reach and skin)
+  // and those in contact, both blocks, so that costs per pair compare
+  // between scenes.
+  std::size_t listed_pairs = 0, contacts = 0;
   std::vector<StepPhases> phases;  // each thread's time in the parts of the timed steps
 };
 
