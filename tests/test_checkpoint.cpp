@@ -8,6 +8,7 @@
 #include "dims.hpp"
 #include "small_bed.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -277,6 +278,10 @@ void resumed_incline_equals_uninterrupted_on(int threads) {
   BOOST_TEST(resumed.summary["resumed_at_steps"] == nlohmann::json::array({checkpoints[1].step}));
   BOOST_TEST(resumed_twice.summary["resumed_at_steps"].size() == 2u);
   BOOST_TEST(straight.summary["resumed_at_steps"].empty());
+  // The largest overlap is kept across the resume (it is in comparable(), too).
+  BOOST_TEST(straight.summary["largest_overlap"]["over_smaller_radius"].get<double>() > 0.0);
+  BOOST_TEST(straight.summary["largest_overlap"]["over_smaller_radius"].get<double>() < 0.05);
+  BOOST_TEST(straight.summary["largest_overlap"]["tracked_from_time"].get<double>() == 0.0);
   // The preparation's record is carried over, its wall time included.
   BOOST_TEST(resumed.summary["preparation"] == resumed_twice.summary["preparation"]);
 }
@@ -350,6 +355,42 @@ BOOST_AUTO_TEST_CASE(finished_incline_extends_to_the_longer_run) {
   shorter.run.duration = 0.045;
   const RunOutput cut = run_incline(shorter, {}, checkpoints[2].state);
   BOOST_TEST(cut.summary["steps"] == std::uint64_t(std::llround(0.045 / s.time_step())));
+}
+
+// A checkpoint of format version 2, written before the largest overlap was
+// kept, still resumes to the same results; the overlap is then tracked from
+// the checkpoint's time on, and the summary says so.
+BOOST_AUTO_TEST_CASE(a_version_2_checkpoint_resumes_with_its_overlap_tracked_from_then) {
+  const SceneDescription s = checkpointed_bed<2>();
+  const RunOutput straight = run_incline(s, {});
+  std::vector<Checkpoint> checkpoints;
+  RunHooks hooks;
+  hooks.checkpoint = [&](const Checkpoint& c) {
+    checkpoints.push_back(c);
+    if (checkpoints.size() == 2) throw Interrupted{};
+  };
+  BOOST_CHECK_THROW(run_incline(s, hooks), Interrupted);
+  BOOST_REQUIRE(checkpoints.size() == 2u);
+  // Version 3 less its overlap record (three doubles just before the engine's
+  // section, "#DemSystem" after its u64 length) is version 2.
+  std::vector<std::byte> v2 = checkpoints[1].state;
+  const std::string tag = "#DemSystem";
+  const auto found = std::search(v2.begin(), v2.end(), tag.begin(), tag.end(),
+                                 [](std::byte b, char c) { return b == std::byte(c); });
+  BOOST_REQUIRE(found != v2.end());
+  const auto record_end = found - std::ptrdiff_t(sizeof(std::uint64_t));
+  v2.erase(record_end - std::ptrdiff_t(3 * sizeof(double)), record_end);
+  const std::uint32_t two = 2;
+  std::memcpy(v2.data() + std::strlen("GRANSEGCKPT"), &two, sizeof two);
+
+  const RunOutput resumed = run_incline(s, {}, v2);
+  BOOST_TEST(identical_tables(resumed, straight));
+  const auto& overlap = resumed.summary["largest_overlap"];
+  BOOST_TEST(overlap["tracked_from_time"].get<double>() == checkpoints[1].time);
+  BOOST_TEST(overlap["tracked_from_time"].get<double>() > 0.0);
+  BOOST_TEST(overlap["over_smaller_radius"].get<double>() > 0.0);
+  BOOST_TEST(overlap["over_smaller_radius"].get<double>() <=
+             straight.summary["largest_overlap"]["over_smaller_radius"].get<double>());
 }
 
 BOOST_AUTO_TEST_CASE(checkpoint_files_detect_damage) {
@@ -429,12 +470,14 @@ BOOST_AUTO_TEST_CASE(same_seed_same_results_other_seed_differs) {
   BOOST_TEST(!identical_tables(a, run_incline(s, {})));
 }
 
-// A resumed run may change its output intervals and its thread count, not its physics.
+// A resumed run may change its output intervals, its thread count and its
+// health limit, not its physics.
 BOOST_AUTO_TEST_CASE(resume_allows_intervals_and_threads_only) {
   granseg::SceneDescription a = granseg::parse_scene("[scene]\ntype = \"incline\"\ndimension = 2\n", "a.toml");
   granseg::SceneDescription b = a;
   b.run.threads = 2;
   b.run.checkpoint_interval = 2 * a.run.checkpoint_interval;
+  b.run.max_overlap = 2 * a.run.max_overlap;  // decides only whether the run stops
   BOOST_TEST(!granseg::first_scene_difference(granseg::resolved_scene_json(b), granseg::resolved_scene_json(a)));
   b.slope_deg = a.slope_deg + 1;
   const auto diff = granseg::first_scene_difference(granseg::resolved_scene_json(b), granseg::resolved_scene_json(a));

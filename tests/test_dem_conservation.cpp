@@ -171,20 +171,31 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(health_check_names_the_broken_bead_or_pair, T, Dim
   constexpr int D = T::value;
   auto sys = periodic_gas<D>(17, 0.1);
   for (int k = 0; k < 100; ++k) sys.step();
-  BOOST_TEST(sys.health_check().empty());
-  // A deep overlap: put bead 1 nearly on top of bead 0 and evaluate forces.
+  const auto healthy = sys.health_check();
+  BOOST_TEST(healthy.problem.empty());
+  BOOST_TEST(healthy.largest_overlap >= 0.0);
+  BOOST_TEST(healthy.largest_overlap < sys.max_overlap);
+  // A deep overlap: put bead 1 at half a radius from bead 0 and evaluate
+  // forces; its overlap is about 1.5 radii, and the limit is what decides.
   auto deep = periodic_gas<D>(17, 0.1);
   deep.p.x[1] = deep.p.x[0];
   deep.p.x[1][0] += 0.5 * deep.p.radius[0];
   deep.reset();
   deep.step();
-  const std::string overlap = deep.health_check();
+  const auto h = deep.health_check();
+  BOOST_TEST(h.largest_overlap > 1.3);
+  BOOST_TEST(h.largest_overlap < 1.6);
+  const std::string& overlap = h.problem;
   BOOST_TEST(overlap.find("beads id 1 (flowing, radius ") != std::string::npos, overlap);
   BOOST_TEST(overlap.find(" and id 2 (flowing, radius ") != std::string::npos, overlap);
   BOOST_TEST(overlap.find(" m/s) overlap by ") != std::string::npos, overlap);
+  BOOST_TEST(overlap.find("(limit 25%, run.max_overlap)") != std::string::npos, overlap);
+  deep.max_overlap = 1.1 * h.largest_overlap;
+  BOOST_TEST(deep.health_check().problem.empty());
+  BOOST_TEST(deep.health_check().largest_overlap == h.largest_overlap);
   // A non-finite velocity.
   sys.p.v[5][0] = std::numeric_limits<double>::quiet_NaN();
-  const std::string nan = sys.health_check();
+  const std::string nan = sys.health_check().problem;
   BOOST_TEST(nan.find("bead id 6") != std::string::npos, nan);
 }
 

@@ -33,14 +33,13 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <iomanip>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
 #include <omp.h>
 
 #include "contact/contact_batch.hpp"
@@ -255,25 +254,41 @@ class DemSystem {
     time += dt;
   }
 
-  // A diagnostic naming the first bead or pair whose state shows the run has
-  // gone wrong (a non-finite position or velocity, or an overlap above a
-  // quarter of the smaller radius, far beyond the ~1% of a sound soft-sphere
-  // run); empty when healthy. Cheap enough for every sample.
-  std::string health_check() const {
+  // The health check's limit on a contact's overlap, as a fraction of the
+  // smaller radius (run.max_overlap). A sound soft-sphere run overlaps by ~1 %;
+  // a quarter means the contacts are too soft for their load, or the run has
+  // gone unstable.
+  double max_overlap = 0.25;
+
+  struct Health {
+    std::string problem;           // empty when healthy
+    double largest_overlap = 0.0;  // largest overlap over the smaller radius, any pair
+  };
+
+  // The largest overlap, and a diagnostic naming the first bead whose state is
+  // non-finite or else the pair overlapping most when above `max_overlap`.
+  // Cheap enough for every sample.
+  Health health_check() const {
+    Health h;
     for (std::size_t i = 0; i < p.size(); ++i)
-      if (!p.x[i].allFinite() || !p.v[i].allFinite())
-        return "bead id " + std::to_string(p.id[i]) + " has a non-finite position or velocity";
+      if (!p.x[i].allFinite() || !p.v[i].allFinite()) {
+        h.problem = "bead id " + std::to_string(p.id[i]) + " has a non-finite position or velocity";
+        return h;
+      }
+    std::size_t worst_i = 0, worst_j = 0;
     for (const auto* block : {&pairs.small, &pairs.large})
       for (std::size_t m = 0; m < block->pairs.size(); ++m) {
         const auto& pr = block->pairs[m];
-        const double limit = 0.25 * std::min(p.radius[pr.i], p.radius[pr.j]);
-        if (block->state[m].overlap > limit)
-          return "beads " + describe_bead(pr.i) + " and " + describe_bead(pr.j) + " overlap by " +
-                 std::to_string(block->state[m].overlap / limit * 25.0) +
-                 "% of the smaller radius (limit 25%): the contacts are too soft for these impacts "
-                 "(shorten contact.collision_time) or the run has gone unstable";
+        const double fraction = block->state[m].overlap / std::min(p.radius[pr.i], p.radius[pr.j]);
+        if (fraction > h.largest_overlap) h.largest_overlap = fraction, worst_i = pr.i, worst_j = pr.j;
       }
-    return {};
+    if (h.largest_overlap > max_overlap)
+      h.problem = fmt::format(
+          "beads {} and {} overlap by {:.6g}% of the smaller radius (limit {:.6g}%, run.max_overlap): the "
+          "contacts are too soft for this load or these impacts (shorten contact.collision_time, or raise "
+          "run.max_overlap to keep the stiffness) or the run has gone unstable",
+          describe_bead(worst_i), describe_bead(worst_j), 100.0 * h.largest_overlap, 100.0 * max_overlap);
+    return h;
   }
 
   // "id 12 (wall, radius 5e-05 m, at (0.01, -0.02) m, speed 0.03 m/s)": enough
@@ -281,14 +296,9 @@ class DemSystem {
   std::string describe_bead(std::size_t i) const {
     const char* kind = p.type[i] == BeadType::wall ? "wall" : p.type[i] == BeadType::tracer ? "tracer" : "flowing";
     std::string at;
-    for (int k = 0; k < D; ++k) at += (k ? ", " : "") + fmt_number(p.x[i][k]);
-    return "id " + std::to_string(p.id[i]) + " (" + kind + ", radius " + fmt_number(p.radius[i]) + " m, at (" + at +
-           ") m, speed " + fmt_number(p.v[i].norm()) + " m/s)";
-  }
-  static std::string fmt_number(double x) {
-    std::ostringstream o;
-    o << std::setprecision(4) << x;
-    return o.str();
+    for (int k = 0; k < D; ++k) at += fmt::format("{}{:.4g}", k ? ", " : "", p.x[i][k]);
+    return fmt::format("id {} ({}, radius {:.4g} m, at ({}) m, speed {:.4g} m/s)", p.id[i], kind, p.radius[i], at,
+                       p.v[i].norm());
   }
 
   double kinetic_energy() const {

@@ -104,9 +104,9 @@ CheckpointHeader read_checkpoint_header(ArchiveReader& ar) {
   CheckpointHeader h;
   std::uint32_t bom = 0;
   ar(h.version, bom);
-  if (h.version != checkpoint_format_version)
-    throw ArchiveError(fmt::format("checkpoint format version {}; this granseg reads version {}", h.version,
-                                   checkpoint_format_version));
+  if (h.version < oldest_resumable_checkpoint_version || h.version > checkpoint_format_version)
+    throw ArchiveError(fmt::format("checkpoint format version {}; this granseg reads versions {} to {}", h.version,
+                                   oldest_resumable_checkpoint_version, checkpoint_format_version));
   if (bom != byte_order_mark) throw ArchiveError("checkpoint written on a machine of the other byte order");
   ar(h.dimension, h.normal_model, h.friction, h.scene_type, h.scene_json, h.flow_step, h.flow_steps, h.flow_time);
   return h;
@@ -114,7 +114,7 @@ CheckpointHeader read_checkpoint_header(ArchiveReader& ar) {
 
 bool key_may_change_on_resume(std::string_view dotted_key) {
   return dotted_key == "run.progress_interval" || dotted_key == "run.checkpoint_interval" ||
-         dotted_key == "run.threads";
+         dotted_key == "run.threads" || dotted_key == "run.max_overlap";
 }
 
 std::optional<SceneDifference> first_scene_difference(const nlohmann::json& here, const nlohmann::json& checkpoint) {

@@ -34,7 +34,10 @@
 
 namespace granseg {
 
-inline constexpr std::uint32_t checkpoint_format_version = 2;  // 2: energy audit
+// 2: energy audit; 3: the flow's largest contact overlap (a version 2
+// checkpoint still resumes, its overlap tracked from the resume on).
+inline constexpr std::uint32_t checkpoint_format_version = 3;
+inline constexpr std::uint32_t oldest_resumable_checkpoint_version = 2;
 
 struct CheckpointHeader {
   std::uint32_t version = checkpoint_format_version;
@@ -54,13 +57,15 @@ CheckpointHeader checkpoint_header_for(const SceneDescription& scene);
 
 void write_checkpoint_header(ArchiveWriter& ar, const CheckpointHeader& header);
 // Throws ArchiveError when the bytes are not a granseg checkpoint, are of
-// another format version or byte order, or are truncated.
+// a format version this granseg cannot read or of the other byte order, or
+// are truncated.
 CheckpointHeader read_checkpoint_header(ArchiveReader& ar);
 
 // Keys that may change between a run and its resumption: they do not touch
-// the results (run.progress_interval, run.checkpoint_interval), or only at
-// round-off (run.threads: a long run can move to more cores; from then on it
-// differs at round-off from one that kept its thread count).
+// the results (run.progress_interval, run.checkpoint_interval; run.max_overlap,
+// which only decides whether the run stops), or only at round-off
+// (run.threads: a long run can move to more cores; from then on it differs at
+// round-off from one that kept its thread count).
 bool key_may_change_on_resume(std::string_view dotted_key);
 
 struct SceneDifference {

@@ -247,6 +247,9 @@ std::vector<SchemaKey> make_schema() {
            "[s] of flow; 0 = none"),
       integer("run.threads", [](auto& s) -> auto& { return s.run.threads; }, closed(1, 64),
               "threads of the DEM step; a run is reproducible for a given count, and counts differ at round-off"),
+      real("run.max_overlap", [](auto& s) -> auto& { return s.run.max_overlap; }, left_open(0, 1),
+           "the run stops when a contact overlaps by more than this fraction of the smaller radius (a sound "
+           "run: ~0.01); summary.json gives the largest overlap seen"),
 
       text("initial.lammps_data", KeyType::path, [](auto& s) -> auto& { return s.initial.lammps_data; },
            "start from this LAMMPS data file (atom_style sphere); empty = build the scene"),

@@ -2,7 +2,8 @@
 // engine, random stream, preparation record and flow state, and what they do
 // with them alike: the settling loop, putting tracers in the bed, the flow
 // loop with its sampling, snapshot, checkpoint and progress schedule, and the
-// checkpoint archive around the engine's state.
+// checkpoint archive around the engine's state, and the health check at every
+// sample with the largest overlap it saw.
 //
 // A scene derives from FlowScene<Scene, Sys, Flow> (CRTP) and provides
 //   static constexpr const char* checkpoint_section;  // the archive's section
@@ -19,11 +20,13 @@
 #include <limits>
 #include <random>
 #include <span>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "core/archive.hpp"
@@ -53,7 +56,7 @@ class FlowScene {
     rng << rng_;
     ar(rng.str());
     Scene::archive_scene_fields(scene(), ar);
-    ar(preparation_.dump(), flow_);
+    ar(preparation_.dump(), flow_, overlap_);
     sys_.save(ar);
     ar.section("end");
     return ar.take();
@@ -71,6 +74,8 @@ class FlowScene {
     ar(rng);
     Scene::archive_scene_fields(scene(), ar);
     ar(preparation, flow_);
+    if (h.version >= 3) ar(overlap_);
+    else overlap_ = {.tracked_from_time = h.flow_time};  // written before the record was kept
     std::istringstream(rng) >> rng_;
     preparation_ = nlohmann::json::parse(preparation);
     sys_.restore(ar);
@@ -94,6 +99,33 @@ class FlowScene {
   std::int64_t next_id_ = 1;
   nlohmann::json preparation_;
   Flow flow_;
+
+  // The largest contact overlap over the smaller radius at the flow's samples:
+  // how far the contacts are from hard spheres, beside the health limit.
+  struct OverlapRecord {
+    double largest = 0.0;            // over the smaller radius
+    double at_time = 0.0;            // flow time of that sample [s]
+    double tracked_from_time = 0.0;  // > 0 when resumed from a checkpoint older than the record
+    template <class Self, class Ar>
+    static void archive_fields(Self& s, Ar& ar) { ar(s.largest, s.at_time, s.tracked_from_time); }
+  };
+  OverlapRecord overlap_;
+
+  // The engine's health check at a sample of `phase` ("flow", "rotation"):
+  // throws, naming the step and time, when it fails; keeps the largest overlap.
+  void check_health(std::string_view phase) {
+    const auto h = sys_.health_check();
+    if (!h.problem.empty())
+      throw std::runtime_error(fmt::format("{} step {} (t = {:.6g} s): {}", phase, sys_.steps, sys_.time, h.problem));
+    if (h.largest_overlap > overlap_.largest) overlap_.largest = h.largest_overlap, overlap_.at_time = sys_.time;
+  }
+
+  nlohmann::json overlap_summary() const {
+    return {{"over_smaller_radius", overlap_.largest},
+            {"at_time", overlap_.at_time},
+            {"tracked_from_time", overlap_.tracked_from_time},
+            {"limit", s_.run.max_overlap}};
+  }
 
   std::uint64_t total_steps() const { return s_.flow_steps(); }  // sys_.dt is s_.time_step()
   std::uint64_t steps_per(double interval) const {
@@ -142,6 +174,7 @@ class FlowScene {
   void start_flow_state() {
     const auto& p = sys_.p;
     flow_ = {};
+    overlap_ = {};
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.type[i] == BeadType::tracer) {
         flow_.tracers.push_back(i);

@@ -400,8 +400,7 @@ namespace {
 
 template <class Sys>
 void Incline<Sys>::sample() {
-  if (const std::string problem = sys_.health_check(); !problem.empty())
-    throw std::runtime_error(fmt::format("flow step {} (t = {:.6g} s): {}", sys_.steps, sys_.time, problem));
+  this->check_health("flow");
   refresh_tracers();
   const auto& p = sys_.p;
   auto& fs = flow_.samples;
@@ -547,6 +546,7 @@ RunOutput Incline<Sys>::flow() {
   js["particle_steps_per_second"] = double(p.size()) * double(total) / wall;
   js["neighbour_rebuilds"] = sys_.rebuilds() - flow_.builds0;
   js["resumed_at_steps"] = flow_.resumed_at;
+  js["largest_overlap"] = this->overlap_summary();
   js["energy"] = to_json(flow_.energy.balance(sys_.energy_state(), sys_.energy_dissipated()));
   js["preparation"] = preparation_;
 

@@ -50,6 +50,7 @@ void configure_contact(Sys& sys, const SceneDescription& s) {
   sys.dt = s.time_step();
   sys.set_skin(s.integration.skin * s.beads.diameter);
   sys.threads = s.run.threads;
+  sys.max_overlap = s.run.max_overlap;
 }
 
 }  // namespace granseg

@@ -271,7 +271,7 @@ class Tumbler : public FlowScene<Tumbler<Sys>, Sys, TumblerFlowState<Sys::dimens
     const bool settled = this->settle_until(
         s_.tumbler.settle_max_time, t0, [&] { return mean_speed() < s_.tumbler.settle_speed; },
         [&] { return fmt::format("mean speed {:.3g} m/s", mean_speed()); });
-    if (const std::string problem = sys_.health_check(); !problem.empty())
+    if (const std::string problem = sys_.health_check().problem; !problem.empty())
       throw std::runtime_error("tumbler settling: " + problem);
     preparation_["settle_time"] = sys_.time;
     preparation_["dem_settle_time"] = sys_.time - t_start;
@@ -390,8 +390,7 @@ TumblerFillResult Tumbler<Sys>::bed() const {
 
 template <class Sys>
 void Tumbler<Sys>::sample() {
-  if (const std::string problem = sys_.health_check(); !problem.empty())
-    throw std::runtime_error(fmt::format("rotation step {} (t = {:.6g} s): {}", sys_.steps, sys_.time, problem));
+  this->check_health("rotation");
   refresh_tracers();
   const auto& p = sys_.p;
   auto& fs = flow_.samples;
@@ -530,6 +529,7 @@ RunOutput Tumbler<Sys>::flow() {
   js["particle_steps_per_second"] = double(p.size()) * double(flow_.step) / std::max(1e-9, wall);
   js["neighbour_rebuilds"] = sys_.rebuilds() - flow_.builds0;
   js["resumed_at_steps"] = flow_.resumed_at;
+  js["largest_overlap"] = this->overlap_summary();
   js["energy"] = to_json(with_wall_work(flow_.energy.balance(sys_.energy_state(), sys_.energy_dissipated()),
                                         sys_.walls.work - flow_.wall_work0));
   js["preparation"] = preparation_;
