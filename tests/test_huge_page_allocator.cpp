@@ -1,5 +1,6 @@
-// Tests of core/huge_page_allocator: large blocks are whole huge pages on a
-// huge-page boundary, and a vector keeps its elements, small, across growth
+// Tests of core/huge_page_allocator: large blocks start on a huge-page
+// boundary, rounded up to a whole huge page under one and to the next small
+// page above, and a vector keeps its elements, small, across growth
 // through the threshold, copies, swaps and a shrink back below it.
 #define BOOST_TEST_MODULE huge_page_allocator
 #include <boost/test/unit_test.hpp>
@@ -21,8 +22,8 @@ bool on_huge_page_boundary(const void* p) { return reinterpret_cast<std::uintptr
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(large_blocks_are_aligned_zeroed_and_writable_to_their_end) {
-  // 3 MiB and a bit: the mapping is rounded up to two huge pages, every byte
-  // of the request usable.
+  // 3 MiB and a bit: the mapping ends at the next small page (a whole huge
+  // page and a tail of small ones), every byte of the request usable.
   const std::size_t n = (std::size_t(3) << 20) / sizeof(double) + 7;
   HugePageAllocator<double> alloc;
   double* block = alloc.allocate(n);
@@ -32,7 +33,20 @@ BOOST_AUTO_TEST_CASE(large_blocks_are_aligned_zeroed_and_writable_to_their_end) 
   for (std::size_t k = 0; k < n; ++k) block[k] = double(k);
   BOOST_TEST(block[n - 1] == double(n - 1));
   alloc.deallocate(block, n);
-  BOOST_TEST(huge_pages::mapped_bytes(n * sizeof(double)) == std::size_t(4) << 20);
+  const std::size_t small = huge_pages::base_page();
+  BOOST_TEST(huge_pages::mapped_bytes(n * sizeof(double)) == ((std::size_t(3) << 20) / small + 1) * small);
+}
+
+BOOST_AUTO_TEST_CASE(a_block_under_a_huge_page_is_one_whole_huge_page) {
+  // 1.5 MiB: one huge page (one fault) rather than 384 small ones.
+  const std::size_t n = (std::size_t(3) << 19) / sizeof(double);
+  HugePageAllocator<double> alloc;
+  double* block = alloc.allocate(n);
+  BOOST_TEST(on_huge_page_boundary(block));
+  block[n - 1] = 1.0;
+  BOOST_TEST(block[n - 1] == 1.0);
+  alloc.deallocate(block, n);
+  BOOST_TEST(huge_pages::mapped_bytes(n * sizeof(double)) == huge_pages::page);
 }
 
 BOOST_AUTO_TEST_CASE(a_small_vector_keeps_its_elements) {

@@ -5,8 +5,13 @@
 // "always"). A new list then costs a page fault per 2 MiB rather than per
 // 4 KiB (measured in DemSystem's rebuild on the thin incline: 0.22 -> 0.15 s
 // over 5,000 steps). Smaller blocks use operator new. Freed blocks are
-// unmapped at once, so the peak memory stays that of the arrays alive, plus
-// the rounding to whole huge pages (+1 MiB on the thin incline's 12 MiB).
+// unmapped at once, so the peak memory stays that of the arrays alive plus
+// what the mapping rounds up: a block under one huge page is one whole huge
+// page (the thin incline's 1.2 MB contact histories: one fault, not 290); a
+// larger one ends at the next 4 KiB page, its whole huge pages backed as
+// such and its tail by 4 KiB pages as they are touched, so that rounding to
+// whole huge pages (up to 2 MiB an array, four arrays alive at a rebuild)
+// does not grow with the bed.
 #pragma once
 
 #include <cstddef>
@@ -14,6 +19,7 @@
 #include <new>
 
 #include <sys/mman.h>
+#include <unistd.h>
 
 namespace granseg {
 
@@ -22,9 +28,14 @@ namespace huge_pages {
 inline constexpr std::size_t page = std::size_t(2) << 20;       // a transparent huge page
 inline constexpr std::size_t threshold = std::size_t(1) << 20;  // smaller blocks: operator new
 
-inline std::size_t mapped_bytes(std::size_t bytes) { return (bytes + page - 1) / page * page; }
+inline std::size_t round_up(std::size_t bytes, std::size_t to) { return (bytes + to - 1) / to * to; }
+inline std::size_t base_page() {  // the kernel's page size (4 KiB on x86-64)
+  static const std::size_t size = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  return size;
+}
+inline std::size_t mapped_bytes(std::size_t bytes) { return bytes < page ? page : round_up(bytes, base_page()); }
 
-// Maps `bytes` rounded up to whole huge pages, aligned to a huge page; throws
+// Maps `bytes` as mapped_bytes() rounds them, aligned to a huge page; throws
 // std::bad_alloc when the system refuses.
 inline void* map(std::size_t bytes) {
   const std::size_t size = mapped_bytes(bytes);
