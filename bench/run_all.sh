@@ -8,13 +8,20 @@
 #     settled bed as results/bench/CASE.data, prepared once; incline3d-scale's
 #     is incline3d-thin's repeated 3 x 3 by `granseg tile`, and a CASE-none's
 #     is CASE's without its tracer);
-# (b) the thin incline with 2 threads: CASE-granseg-2threads.json;
-# (c) LAMMPS gran/hooke/history on the same data files for the two
-#     constant-stiffness inclines (thin, ~7,800 beads; scale, ~70,000):
-#     CASE-lammps.json, and CASE.json with both and their ratio;
-# (d) results/bench/summary.json: the ratios the performance targets are
-#     stated in, with the machine and the revision, and the projected wall
-#     time of the paper's thin 3D incline curve (nath3d) on this machine.
+# (b) the ratios the performance targets are stated in, each the median of
+#     BENCH_PAIRS pairs of runs made in turn (tracer case over its -none twin,
+#     two threads over one, the 70,416-bead bed over the thin one, granseg
+#     over LAMMPS gran/hooke/history on the same data file);
+# (c) the thin incline with 2 threads: CASE-granseg-2threads.json, with each
+#     thread's time in the parts of the step;
+# (d) LAMMPS on the two constant-stiffness inclines (thin, ~7,800 beads;
+#     scale, ~70,000): CASE-lammps.json, and CASE.json with both and the
+#     ratio of these single runs (the target is (b)'s);
+# (e) results/bench/summary.json: the targets' ratios with their pairs'
+#     least and greatest, the machine (processor family, model and SIMD
+#     extensions: the contact law has an AVX-512F clone) and the revision,
+#     and the projected wall time of the paper's thin 3D incline curve
+#     (nath3d) on this machine.
 # Peak memory: granseg reports its own (getrusage); LAMMPS's is read with GNU
 # time. Memory is compared per bead as the slope between the two incline
 # sizes, so that fixed costs (libraries, MPI) cancel; the granseg figures are
@@ -22,7 +29,7 @@
 # Environment: BUILD_DIR (default build), BENCH_OUT (default results/bench),
 # BENCH_STEPS (timed steps of each DEM case, default 5000), LAMMPS_NPROCS
 # (default 1), BENCH_CASES (DEM cases to run, default all of experiments/bench/),
-# BENCH_TRACER_PAIRS (paired runs behind each tracer-cost target, default 5).
+# BENCH_PAIRS (pairs of runs behind each target's ratio, default 5).
 # Plain bash/awk on purpose: no jq or python on CI machines.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -86,42 +93,87 @@ granseg bench fill-incline3d --out "$out"
 echo "-- fill-tumbler2d (the 2D tumbler's hybrid fill against DEM alone, about a minute)"
 granseg bench fill-tumbler2d --out "$out"
 
-# The tracer targets compare two short runs (the 2D bed has 1,684 beads: 0.2 s
-# a run), which a busy machine moves by 10 % either way: each tracer case and
-# its -none twin are timed again in turn, and the target is the median of the
-# pairs' ratios.
-pairs=${BENCH_TRACER_PAIRS:-5}
+# Every ratio a target is stated in comes from runs made in turn, in pairs:
+# this machine's speed drifts by tens of percent over minutes (a host shared
+# with others), and two runs made minutes apart, as in (a) and (c), would
+# carry that drift into their ratio. Each target is the median of $pairs
+# pairs' ratios, with their least and greatest beside it in summary.json.
+# The tracer cases' 2D bed has 1,684 beads, 0.2 s a run; the 70,416-bead
+# bed is timed for scale_steps (a fifth of the steps) in its pairs.
+pairs=${BENCH_PAIRS:-5}
+scale_steps=$(((steps + 4) / 5))
 paired_dir=$(mktemp -d "${TMPDIR:-/tmp}/granseg-bench-pairs.XXXXXX")
 trap 'rm -rf "$paired_dir"' EXIT
-tracer_cost() {  # cost per particle-step of tracer case $1 over its -none twin: median of paired runs
-  local c=$1 k r=""
-  [[ -r "$out/$c.data" && -r "$out/$c-none.data" ]] || { echo null; return; }
-  ln -sf "$(cd "$out" && pwd)/$c.data" "$(cd "$out" && pwd)/$c-none.data" "$paired_dir/"
-  for ((k = 0; k < pairs; ++k)); do
-    granseg bench "$c" --out "$paired_dir" --steps "$steps" >/dev/null
-    granseg bench "$c-none" --out "$paired_dir" --steps "$steps" >/dev/null
-    r+="$(ratio "$(json_num "$paired_dir/$c-none-granseg.json" particle_steps_per_second)" \
-      "$(json_num "$paired_dir/$c-granseg.json" particle_steps_per_second)") "
-  done
-  echo "$r" | tr ' ' '\n' | grep -v '^$' | LC_ALL=C sort -g | awk '{ v[NR] = $1 } END {
-    if (NR == 0) print "null"; else if (NR % 2) print v[(NR + 1) / 2]; else printf "%.4g", (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
+gs_rate() {  # CASE STEPS THREADS: particle-steps a second of one granseg bench run
+  [[ -r "$out/$1.data" ]] && ln -sf "$(cd "$out" && pwd)/$1.data" "$paired_dir/"
+  granseg bench "$1" --out "$paired_dir" --steps "$2" --threads "$3" >/dev/null
+  local suffix=""
+  (($3 > 1)) && suffix="-$3threads"
+  json_num "$paired_dir/$1-granseg$suffix.json" particle_steps_per_second
 }
-echo "-- tracer cost: $pairs paired runs of each tracer case and its -none twin"
-ratio20_cost=$(tracer_cost incline3d-ratio20)
-ratio60_cost=$(tracer_cost incline2d-ratio60)
-echo "incline3d-ratio20: $ratio20_cost, incline2d-ratio60: $ratio60_cost (median over no tracer)"
+lmp_rate() {  # CASE STEPS: the same of one LAMMPS run
+  bash bench/run_lammps.sh "$out/$1.data" "$2" "$nprocs" >"$paired_dir/lammps.json"
+  json_num "$paired_dir/lammps.json" particle_steps_per_second
+}
+paired_ratio() {  # 'RATE_A' 'RATE_B': "median least greatest" of A/B over $pairs pairs run in turn
+  local k r=""
+  for ((k = 0; k < pairs; ++k)); do
+    local a b
+    a=$(eval "$1") b=$(eval "$2")
+    r+="$(ratio "$a" "$b") "
+  done
+  echo "$r" | tr ' ' '\n' | grep -v -e '^$' -e '^null$' | LC_ALL=C sort -g | awk '{ v[NR] = $1 } END {
+    if (NR == 0) { print "null null null"; exit }
+    m = NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2
+    printf "%.4g %.4g %.4g\n", m, v[1], v[NR] }'
+}
+have_data() { local c; for c; do [[ -r "$out/$c.data" ]] || return 1; done; }
+median_of() { echo "${1%% *}"; }
+range_of() { local rest=${1#* }; printf '[%s, %s]' "${rest%% *}" "${rest#* }"; }
 
-echo "== (b) granseg, two threads: incline3d-thin"
+echo "== (b) paired runs, $pairs pairs each"
+echo "-- tracer cost: cost per particle-step of each tracer case over its -none twin"
+none="null null null"
+ratio20=$none ratio60=$none two_threads=$none size_cost=$none thin_lammps=$none scale_lammps=$none
+have_data incline3d-ratio20 incline3d-ratio20-none &&
+  ratio20=$(paired_ratio "gs_rate incline3d-ratio20-none $steps 1" "gs_rate incline3d-ratio20 $steps 1")
+have_data incline2d-ratio60 incline2d-ratio60-none &&
+  ratio60=$(paired_ratio "gs_rate incline2d-ratio60-none $steps 1" "gs_rate incline2d-ratio60 $steps 1")
+echo "incline3d-ratio20: $ratio20, incline2d-ratio60: $ratio60 (median, least, greatest)"
+echo "-- two threads over one, incline3d-thin"
+have_data incline3d-thin &&
+  two_threads=$(paired_ratio "gs_rate incline3d-thin $steps 2" "gs_rate incline3d-thin $steps 1")
+echo "$two_threads"
+echo "-- cost per particle-step, incline3d-scale ($scale_steps steps) over incline3d-thin"
+have_data incline3d-thin incline3d-scale &&
+  size_cost=$(paired_ratio "gs_rate incline3d-thin $steps 1" "gs_rate incline3d-scale $scale_steps 1")
+echo "$size_cost"
+if command -v "${LMP:-lmp}" >/dev/null 2>&1; then
+  echo "-- granseg over LAMMPS, one core: incline3d-thin, then incline3d-scale ($scale_steps steps)"
+  have_data incline3d-thin &&
+    thin_lammps=$(paired_ratio "gs_rate incline3d-thin $steps 1" "lmp_rate incline3d-thin $steps")
+  have_data incline3d-scale &&
+    scale_lammps=$(paired_ratio "gs_rate incline3d-scale $scale_steps 1" "lmp_rate incline3d-scale $scale_steps")
+  echo "thin: $thin_lammps, scale: $scale_lammps"
+fi
+
+echo "== (c) granseg, two threads: incline3d-thin (its thread phases)"
 granseg bench incline3d-thin --out "$out" --steps "$steps" --threads 2
 
-echo "== (c) LAMMPS on the same beds, $nprocs proc(s)"
+echo "== (d) LAMMPS on the same beds, $nprocs proc(s) (its peak memory)"
 revision=$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
 if [[ $revision != unknown && -n $(git status --porcelain --untracked-files=no 2>/dev/null) ]]; then
   revision+="-dirty"
 fi
-cpu=$(awk -F': *' '/^model name/ {print $2; exit}' /proc/cpuinfo 2>/dev/null || true)
-machine=$(printf '{"uname": %s, "nproc": %s, "cpu_model": %s}' \
-  "$(json_str "$(uname -a)")" "$(nproc)" "$(json_str "${cpu:-unknown}")")
+cpuinfo() { awk -F': *' -v k="$1" '$1 ~ "^" k "[ \t]*$" { print $2; exit }' /proc/cpuinfo 2>/dev/null || true; }
+# A virtual machine's "model name" can hide the processor: its family and
+# model say which it is, and the SIMD extensions which clone of the contact
+# law ran (the same machine has been moved between hosts with and without
+# AVX-512F).
+simd=$(cpuinfo flags | tr ' ' '\n' | grep -x -e sse4_2 -e avx -e avx2 -e fma -e avx512f | tr '\n' ' ' | sed 's/ $//')
+machine=$(printf '{"uname": %s, "nproc": %s, "cpu_model": %s, "cpu_family": %s, "cpu_model_number": %s, "simd": %s}' \
+  "$(json_str "$(uname -a)")" "$(nproc)" "$(json_str "$(cpuinfo 'model name')")" "$(json_str "$(cpuinfo 'cpu family')")" \
+  "$(json_str "$(cpuinfo model)")" "$(json_str "$simd")")
 for c in $lammps_cases; do
   gs_json="$out/$c-granseg.json" data="$out/$c.data" lmp_json="$out/$c-lammps.json"
   [[ -r "$gs_json" && -r "$data" ]] || { echo "run_all.sh: no $gs_json or $data (is $c in BENCH_CASES?)" >&2; continue; }
@@ -137,7 +189,7 @@ for c in $lammps_cases; do
   } >"$out/$c.json"
 done
 
-echo "== (d) $out/summary.json"
+echo "== (e) $out/summary.json"
 rate() { [[ -r "$out/$1.json" ]] && json_num "$out/$1.json" "${2:-particle_steps_per_second}" || true; }
 or_null() { local v; v=$(rate "$@"); echo "${v:-null}"; }
 per_bead_kb() {  # peak-memory slope between the thin and the scale incline [KiB per bead]
@@ -148,8 +200,7 @@ per_bead_kb() {  # peak-memory slope between the thin and the scale incline [KiB
   awk -v a="$a" -v b="$b" -v na="$na" -v nb="$nb" \
     'BEGIN { if (a == "" || b == "" || nb == na) print "null"; else printf "%.4g", (b - a) / (nb - na) }'
 }
-thin=$(rate incline3d-thin-granseg) thin2=$(rate incline3d-thin-granseg-2threads)
-scale=$(rate incline3d-scale-granseg)
+thin=$(rate incline3d-thin-granseg)
 {
   printf '{\n  "date": "%s",\n  "git_revision": %s,\n  "machine": %s,\n' \
     "$(date -u +%Y-%m-%dT%H:%M:%SZ)" "$(json_str "$revision")" "$machine"
@@ -160,19 +211,26 @@ scale=$(rate incline3d-scale-granseg)
   printf '  "edmd_hs_collisions_per_second": %s,\n' "$(or_null edmd-hs-granseg collisions_per_second)"
   printf '  "edmd_hs_rough_collisions_per_second": %s,\n' "$(or_null edmd-hs-rough-granseg collisions_per_second)"
   printf '  "targets": {\n'
-  printf '    "thin_incline_granseg_over_lammps_one_core": %s,\n' "$(ratio "$thin" "$(rate incline3d-thin-lammps)")"
-  printf '    "scale_incline_granseg_over_lammps_one_core": %s,\n' "$(ratio "$scale" "$(rate incline3d-scale-lammps)")"
-  printf '    "two_threads_over_one": %s,\n' "$(ratio "$thin2" "$thin")"
-  printf '    "ratio20_3d_cost_per_particle_step_over_no_tracer": %s,\n' "$ratio20_cost"
-  printf '    "ratio60_2d_cost_per_particle_step_over_no_tracer": %s,\n' "$ratio60_cost"
-  printf '    "tracer_cost_paired_runs": %s,\n' "$pairs"
-  printf '    "cost_per_particle_step_70k_over_8k": %s,\n' "$(ratio "$thin" "$scale")"
+  printf '    "thin_incline_granseg_over_lammps_one_core": %s,\n' "$(median_of "$thin_lammps")"
+  printf '    "scale_incline_granseg_over_lammps_one_core": %s,\n' "$(median_of "$scale_lammps")"
+  printf '    "two_threads_over_one": %s,\n' "$(median_of "$two_threads")"
+  printf '    "ratio20_3d_cost_per_particle_step_over_no_tracer": %s,\n' "$(median_of "$ratio20")"
+  printf '    "ratio60_2d_cost_per_particle_step_over_no_tracer": %s,\n' "$(median_of "$ratio60")"
+  printf '    "cost_per_particle_step_70k_over_8k": %s,\n' "$(median_of "$size_cost")"
   printf '    "memory_per_bead_kb": {"granseg": %s, "lammps": %s},\n' \
     "$(per_bead_kb incline3d-thin-granseg incline3d-scale-granseg)" \
     "$(per_bead_kb incline3d-thin-lammps incline3d-scale-lammps)"
   printf '    "fill_incline3d_dem_over_hybrid_wall_time_target_5": %s,\n' "$(or_null fill-incline3d-granseg wall_ratio_dem_over_hybrid)"
   printf '    "fill_tumbler2d_dem_over_hybrid_wall_time_target_5": %s,\n' "$(or_null fill-tumbler2d-granseg wall_ratio_dem_over_hybrid)"
   printf '    "edmd_hs_over_smallenburg_1.1e6": %s\n  },\n' "$(ratio "$(rate edmd-hs-granseg collisions_per_second)" 1.1e6)"
+  # The paired ratios behind the targets above: their least and greatest.
+  printf '  "paired_runs": {"pairs": %s, "scale_steps": %s, "range": {' "$pairs" "$scale_steps"
+  printf '"thin_incline_granseg_over_lammps_one_core": %s, ' "$(range_of "$thin_lammps")"
+  printf '"scale_incline_granseg_over_lammps_one_core": %s, ' "$(range_of "$scale_lammps")"
+  printf '"two_threads_over_one": %s, ' "$(range_of "$two_threads")"
+  printf '"ratio20_3d_cost_per_particle_step_over_no_tracer": %s, ' "$(range_of "$ratio20")"
+  printf '"ratio60_2d_cost_per_particle_step_over_no_tracer": %s, ' "$(range_of "$ratio60")"
+  printf '"cost_per_particle_step_70k_over_8k": %s}},\n' "$(range_of "$size_cost")"
   # Where the two threads' time went (granseg bench's thread_phase_seconds,
   # summed over the threads): the share spent waiting at the step's two
   # barriers, and in the list rebuild (its pair search shared, the rest one thread's).
