@@ -255,9 +255,9 @@ class DemSystem {
   }
 
   // The health check's limit on a contact's overlap, as a fraction of the
-  // smaller radius (run.max_overlap). A sound soft-sphere run overlaps by ~1 %;
-  // a quarter means the contacts are too soft for their load, or the run has
-  // gone unstable.
+  // smaller radius (run.max_overlap). Sound runs measured 0.13 % (thin 3D
+  // incline) to 3 % (2D tumbler at d_t/d = 8); a quarter means the contacts
+  // are too soft for their load, or the run has gone unstable.
   double max_overlap = 0.25;
 
   struct Health {
