@@ -95,11 +95,12 @@ granseg bench fill-tumbler2d --out "$out"
 
 # Every ratio a target is stated in comes from runs made in turn, in pairs:
 # this machine's speed drifts by tens of percent over minutes (a host shared
-# with others), and two runs made minutes apart, as in (a) and (c), would
+# with others), and two runs made minutes apart, as in (a) and (d), would
 # carry that drift into their ratio. Each target is the median of $pairs
 # pairs' ratios, with their least and greatest beside it in summary.json.
 # The tracer cases' 2D bed has 1,684 beads, 0.2 s a run; the 70,416-bead
-# bed is timed for scale_steps (a fifth of the steps) in its pairs.
+# bed is timed for scale_steps (a fifth of the steps) in its pairs, and the
+# thin bed it is compared with for as many.
 pairs=${BENCH_PAIRS:-5}
 scale_steps=$(((steps + 4) / 5))
 paired_dir=$(mktemp -d "${TMPDIR:-/tmp}/granseg-bench-pairs.XXXXXX")
@@ -144,9 +145,9 @@ echo "-- two threads over one, incline3d-thin"
 have_data incline3d-thin &&
   two_threads=$(paired_ratio "gs_rate incline3d-thin $steps 2" "gs_rate incline3d-thin $steps 1")
 echo "$two_threads"
-echo "-- cost per particle-step, incline3d-scale ($scale_steps steps) over incline3d-thin"
+echo "-- cost per particle-step, incline3d-scale over incline3d-thin ($scale_steps steps each)"
 have_data incline3d-thin incline3d-scale &&
-  size_cost=$(paired_ratio "gs_rate incline3d-thin $steps 1" "gs_rate incline3d-scale $scale_steps 1")
+  size_cost=$(paired_ratio "gs_rate incline3d-thin $scale_steps 1" "gs_rate incline3d-scale $scale_steps 1")
 echo "$size_cost"
 if command -v "${LMP:-lmp}" >/dev/null 2>&1; then
   echo "-- granseg over LAMMPS, one core: incline3d-thin, then incline3d-scale ($scale_steps steps)"
