@@ -1,8 +1,9 @@
 // Tests of neighbours/pair_list, 2D and 3D, on polydisperse beads periodic
 // along x (and y in 3D) with wall beads and two large beads: the list holds
-// exactly the pairs within reach that a brute-force search finds, and a
-// build in parts (the threads' shared pair search) makes the very list, bit
-// for bit and with the same carried contact states, that a whole build makes.
+// exactly the pairs within reach that a brute-force search finds, sorted by
+// (i, j), and a build in parts (the threads' shared pair search) makes the
+// very list, bit for bit and with the same carried contact states, that a
+// whole build makes.
 #define BOOST_TEST_MODULE pair_list
 #include <boost/test/unit_test.hpp>
 
@@ -101,6 +102,17 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(lists_exactly_the_pairs_within_reach, T, Dims) {
   BOOST_TEST(expected.size() > 500u);
   BOOST_TEST(list.large.pairs.size() > 10u);
   BOOST_TEST((listed == expected));
+  // Each block sorted by (i, j): the force loop sums bead i's run of pairs,
+  // and a rebuild carries the states across by a merge in that order.
+  for (const auto* block : {&list.small, &list.large}) {
+    bool sorted = true;
+    for (std::size_t k = 1; k < block->pairs.size(); ++k) {
+      const auto& a = block->pairs[k - 1];
+      const auto& b = block->pairs[k];
+      sorted = sorted && (a.i < b.i || (a.i == b.i && a.j < b.j));
+    }
+    BOOST_TEST(sorted);
+  }
 }
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(a_build_in_parts_is_the_whole_build_bit_for_bit, T, Dims) {
