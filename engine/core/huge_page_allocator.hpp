@@ -7,7 +7,7 @@
 // over 5,000 steps). Smaller blocks use operator new. Freed blocks are
 // unmapped at once, so the peak memory stays that of the arrays alive plus
 // what the mapping rounds up: a block under one huge page is one whole huge
-// page (the thin incline's 1.2 MB contact histories: one fault, not 290); a
+// page (the thin incline's 1.2 MB contact histories: one fault, not 283); a
 // larger one ends at the next 4 KiB page, its whole huge pages backed as
 // such and its tail by 4 KiB pages as they are touched, so that rounding to
 // whole huge pages (up to 2 MiB an array, four arrays alive at a rebuild)
