@@ -7,8 +7,8 @@
 //   granseg record RUN_DIR --name NAME [--into DIR]
 //   granseg keys
 // Exit status: 0 success, 2 bad input (the message names file, key, range;
-// also a checkpoint that cannot be resumed), 3 stopped by the testing option
-// --stop-after-steps, 1 any other failure. A failed run leaves no results
+// also a checkpoint that cannot be resumed), 3 stopped by a testing option
+// (--stop-after-steps, --stop-in-settling), 1 any other failure. A failed run leaves no results
 // directory behind, except DIR.partial when it holds a checkpoint (to be
 // continued with --resume). A finished run is extended with --resume and a
 // longer run.duration.
@@ -115,7 +115,7 @@ class ResultsDir {
         return;
       }
       if (resume) {
-        std::cerr << "granseg: " << partial_ << " holds no checkpoint (the run stopped before its flow began): "
+        std::cerr << "granseg: " << partial_ << " holds no checkpoint (the run stopped before its first): "
                   << "starting over\n";
       } else if (!overwrite) {
         throw InputError("--out", "",
@@ -158,16 +158,17 @@ class ResultsDir {
   bool committed_ = false;
 };
 
-// Thrown by the hooks of a run given --stop-after-steps: stops it as a kill
-// would (its checkpoint stays), for testing --resume.
+// Thrown by the hooks of a run given --stop-after-steps or --stop-in-settling:
+// stops it as a kill would (its checkpoint stays), for testing --resume.
 struct StopRequested {
-  std::uint64_t step;
+  std::string where;  // e.g. "flow step 12500 (--stop-after-steps)"
 };
 
 struct RunOptions {
   bool overwrite = false;
   bool resume = false;
   std::uint64_t stop_after_steps = 0;  // 0: run to the end
+  bool stop_in_settling = false;       // at the first settling checkpoint
 };
 
 nlohmann::json pvd_entries_json(const PvdCollection& pvd) {
@@ -220,12 +221,16 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
         }
       if (!kept.empty()) pvd.write();
       end_state_kept = resume.header.flow_step == scene.flow_steps();
-      std::cerr << fmt::format("granseg: {} {} at flow step {} (t = {:.6g} s) to {:.6g} s\n",
-                               dir.extending() ? "extending" : "resuming", dir.checkpoint_path(),
-                               resume.header.flow_step, resume.header.flow_time, scene.run.duration);
+      if (resume.header.stage == CheckpointStage::settling)
+        std::cerr << fmt::format("granseg: resuming {} in its settling (t = {:.6g} s)\n", dir.checkpoint_path(),
+                                 resume.header.flow_time);
+      else
+        std::cerr << fmt::format("granseg: {} {} at flow step {} (t = {:.6g} s) to {:.6g} s\n",
+                                 dir.extending() ? "extending" : "resuming", dir.checkpoint_path(),
+                                 resume.header.flow_step, resume.header.flow_time, scene.run.duration);
     }
     const auto maybe_stop = [&](std::uint64_t step) {
-      if (options.stop_after_steps && step >= options.stop_after_steps) throw StopRequested{step};
+      if (options.stop_after_steps && step >= options.stop_after_steps) throw StopRequested{fmt::format("flow step {} (--stop-after-steps)", step)};
     };
     RunHooks hooks;
     hooks.progress = print_progress;
@@ -242,8 +247,13 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
     };
     hooks.checkpoint = [&](const Checkpoint& c) {
       write_checkpoint_file(dir.checkpoint_path(), c.state, {{"snapshots", pvd_entries_json(pvd)}});
-      end_state_kept = c.step == c.total_steps;
-      maybe_stop(c.step);
+      end_state_kept = c.stage == CheckpointStage::flow && c.step == c.total_steps;
+      if (c.stage == CheckpointStage::settling) {
+        if (options.stop_in_settling)
+          throw StopRequested{fmt::format("t = {:.6g} s of the settling (--stop-in-settling)", c.time)};
+      } else {
+        maybe_stop(c.step);
+      }
     };
     RunOutput out;
     try {
@@ -504,9 +514,12 @@ int main(int argc, char** argv) {
                   "testing: stop with exit status 3, like a kill, at the first snapshot or checkpoint at or after "
                   "flow step N")
       ->group("");  // hidden
+  run->add_flag("--stop-in-settling", run_options.stop_in_settling,
+                "testing: stop with exit status 3, like a kill, at the first checkpoint of the settling")
+      ->group("");  // hidden
   run->footer(
       "An interrupted incline or tumbler run leaves DIR.partial with its last checkpoint (scene key "
-      "run.checkpoint_interval); run the same command again with --resume to continue it: the results are "
+      "run.checkpoint_interval, of the settling's time and of the flow's); run the same command again with --resume to continue it: the results are "
       "those of an uninterrupted run. A finished run keeps its end state as DIR/final_checkpoint.bin: the same "
       "command with --resume --set run.duration=LONGER extends it (DIR is replaced once the longer run has "
       "finished), with the results of a run given the longer duration from the start. Exit status: 0 done; 2 "
@@ -568,7 +581,7 @@ int main(int argc, char** argv) {
     std::cout << scene_schema_markdown();
     return 0;
   } catch (const StopRequested& stop) {
-    std::cerr << "\ngranseg: stopped at flow step " << stop.step << " (--stop-after-steps)\n";
+    std::cerr << "\ngranseg: stopped at " << stop.where << "\n";
     return 3;
   } catch (const InputError& e) {
     std::cerr << "granseg: " << e.what() << "\n";

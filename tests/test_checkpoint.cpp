@@ -1,7 +1,7 @@
 // Checkpoints, 2D and 3D: a DEM system saved mid-run and restored into a
 // fresh one continues bitwise as the uninterrupted run; an incline resumed
-// from a mid-flow checkpoint gives the uninterrupted run's summary and
-// tables; bad archives and changed scenes are refused.
+// from a mid-flow or a settling checkpoint gives the uninterrupted run's
+// summary and tables; bad archives and changed scenes are refused.
 #define BOOST_TEST_MODULE checkpoint
 #include <boost/test/unit_test.hpp>
 
@@ -128,6 +128,7 @@ nlohmann::json comparable(nlohmann::json js) {
   js.erase("particle_steps_per_second");
   js.erase("resumed_at_steps");
   js["preparation"].erase("settle_wall_seconds");
+  js["preparation"].erase("settle_resumed_at_times");
   return js;
 }
 
@@ -154,12 +155,15 @@ SceneDescription checkpointed_bed() {
 
 struct Interrupted {};
 
-// Runs s until its first checkpoint (taken at the start of the flow) and
-// stops there, as a kill would.
+bool in_flow(const Checkpoint& c) { return c.stage == CheckpointStage::flow; }
+
+// Runs s until its first flow checkpoint (taken at the start of the flow)
+// and stops there, as a kill would.
 Checkpoint first_checkpoint(const SceneDescription& s) {
   std::vector<Checkpoint> checkpoints;
   RunHooks hooks;
   hooks.checkpoint = [&](const Checkpoint& c) {
+    if (!in_flow(c)) return;
     checkpoints.push_back(c);
     throw Interrupted{};
   };
@@ -248,6 +252,7 @@ void resumed_incline_equals_uninterrupted_on(int threads) {
   std::vector<Checkpoint> checkpoints;
   RunHooks hooks;
   hooks.checkpoint = [&](const Checkpoint& c) {
+    if (!in_flow(c)) return;
     checkpoints.push_back(c);
     if (checkpoints.size() == 3) throw Interrupted{};
   };
@@ -296,6 +301,60 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(resumed_incline_equals_uninterrupted_on_two_thread
   resumed_incline_equals_uninterrupted_on<T::value>(2);
 }
 
+// Settling is checkpointed too, every run.checkpoint_interval of its time: a
+// run stopped there resumes from its last settling checkpoint to the
+// uninterrupted run's results, with the same checkpoints after it; the
+// settling's record says when it was resumed.
+template <int D>
+void resumed_in_its_settling_equals_uninterrupted() {
+  const SceneDescription s = checkpointed_bed<D>();
+  std::vector<Checkpoint> all;
+  RunHooks record_all;
+  record_all.checkpoint = [&](const Checkpoint& c) { all.push_back(c); };
+  const RunOutput straight = run_incline(s, record_all);
+  const auto settling = std::count_if(all.begin(), all.end(), [](const Checkpoint& c) { return !in_flow(c); });
+  BOOST_TEST_MESSAGE("D=" << D << ": " << settling << " settling checkpoints, settled at t = "
+                          << straight.summary["preparation"]["settle_time"]);
+  BOOST_REQUIRE(settling >= 3);
+  BOOST_REQUIRE(std::is_partitioned(all.begin(), all.end(), [](const Checkpoint& c) { return !in_flow(c); }));
+  for (std::ptrdiff_t k = 0; k < settling; ++k) {
+    BOOST_TEST(all[k].step == 0u);
+    BOOST_TEST(all[k].total_steps == all.back().total_steps);
+    if (k > 0) BOOST_TEST(std::abs(all[k].time - all[k - 1].time - s.run.checkpoint_interval) < 0.5 * 0.01);
+  }
+
+  // Stopped at its second settling checkpoint, and resumed from it.
+  std::vector<Checkpoint> before;
+  RunHooks hooks;
+  hooks.checkpoint = [&](const Checkpoint& c) {
+    before.push_back(c);
+    if (before.size() == 2) throw Interrupted{};
+  };
+  BOOST_CHECK_THROW(run_incline(s, hooks), Interrupted);
+  BOOST_REQUIRE(before.size() == 2u);
+  BOOST_TEST(!in_flow(before[1]));
+  std::vector<Checkpoint> after;
+  RunHooks hooks2;
+  hooks2.checkpoint = [&](const Checkpoint& c) { after.push_back(c); };
+  const RunOutput resumed = run_incline(s, hooks2, before[1].state);
+
+  BOOST_TEST(comparable(resumed.summary) == comparable(straight.summary));
+  BOOST_TEST(identical_tables(resumed, straight));
+  BOOST_REQUIRE(after.size() + 2 == all.size());  // the schedule goes on where it was
+  for (std::size_t k = 0; k < after.size(); ++k) {
+    BOOST_TEST((after[k].stage == all[k + 2].stage));
+    BOOST_TEST(after[k].step == all[k + 2].step);
+    BOOST_TEST(after[k].time == all[k + 2].time);
+  }
+  BOOST_TEST(resumed.summary["preparation"]["settle_resumed_at_times"] == nlohmann::json::array({before[1].time}));
+  BOOST_TEST(straight.summary["preparation"]["settle_resumed_at_times"].empty());
+  BOOST_TEST(resumed.summary["resumed_at_steps"].empty());  // its flow was never interrupted
+}
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(incline_resumed_in_its_settling_equals_uninterrupted, T, Dims) {
+  resumed_in_its_settling_equals_uninterrupted<T::value>();
+}
+
 BOOST_AUTO_TEST_CASE(resume_with_another_scene_is_refused) {
   const SceneDescription s = checkpointed_bed<2>();
   const std::vector<Checkpoint> checkpoints{first_checkpoint(s)};
@@ -333,7 +392,9 @@ BOOST_AUTO_TEST_CASE(finished_incline_extends_to_the_longer_run) {
 
   std::vector<Checkpoint> checkpoints;
   RunHooks hooks;
-  hooks.checkpoint = [&](const Checkpoint& c) { checkpoints.push_back(c); };
+  hooks.checkpoint = [&](const Checkpoint& c) {
+    if (in_flow(c)) checkpoints.push_back(c);
+  };
   const RunOutput finished = run_incline(s, hooks);
   BOOST_REQUIRE(checkpoints.size() == 5u);  // at 0, 0.02, 0.04, 0.06 s and at the end
   const Checkpoint& end = checkpoints.back();
@@ -357,33 +418,48 @@ BOOST_AUTO_TEST_CASE(finished_incline_extends_to_the_longer_run) {
   BOOST_TEST(cut.summary["steps"] == std::uint64_t(std::llround(0.045 / s.time_step())));
 }
 
-// A checkpoint of format version 2, written before the largest overlap was
-// kept, still resumes to the same results; the overlap is then tracked from
-// the checkpoint's time on, and the summary says so.
-BOOST_AUTO_TEST_CASE(a_version_2_checkpoint_resumes_with_its_overlap_tracked_from_then) {
+// Checkpoints of the older format versions still resume to the same
+// results: version 3 (the long runs of 2026-12 were started with it), with
+// no stage, and version 2, written before the largest overlap was kept,
+// whose overlap is then tracked from the checkpoint's time on (the summary
+// says so).
+BOOST_AUTO_TEST_CASE(version_2_and_3_checkpoints_resume) {
   const SceneDescription s = checkpointed_bed<2>();
   const RunOutput straight = run_incline(s, {});
   std::vector<Checkpoint> checkpoints;
   RunHooks hooks;
   hooks.checkpoint = [&](const Checkpoint& c) {
+    if (!in_flow(c)) return;
     checkpoints.push_back(c);
     if (checkpoints.size() == 2) throw Interrupted{};
   };
   BOOST_CHECK_THROW(run_incline(s, hooks), Interrupted);
   BOOST_REQUIRE(checkpoints.size() == 2u);
-  // Version 3 less its overlap record (three doubles just before the engine's
-  // section, "#DemSystem" after its u64 length) is version 2.
-  std::vector<std::byte> v2 = checkpoints[1].state;
-  const std::string tag = "#DemSystem";
-  const auto found = std::search(v2.begin(), v2.end(), tag.begin(), tag.end(),
-                                 [](std::byte b, char c) { return b == std::byte(c); });
-  BOOST_REQUIRE(found != v2.end());
-  const auto record_end = found - std::ptrdiff_t(sizeof(std::uint64_t));
-  v2.erase(record_end - std::ptrdiff_t(3 * sizeof(double)), record_end);
-  const std::uint32_t two = 2;
-  std::memcpy(v2.data() + std::strlen("GRANSEGCKPT"), &two, sizeof two);
+  std::vector<std::byte> older = checkpoints[1].state;
+  const auto before_tag = [&](const std::string& tag) {
+    const auto found = std::search(older.begin(), older.end(), tag.begin(), tag.end(),
+                                   [](std::byte b, char c) { return b == std::byte(c); });
+    BOOST_REQUIRE(found != older.end());
+    return found - std::ptrdiff_t(sizeof(std::uint64_t));
+  };
+  const auto set_version = [&](std::uint32_t v) {
+    std::memcpy(older.data() + std::strlen("GRANSEGCKPT"), &v, sizeof v);
+  };
+  // Version 4 less its stage (a u32 just before the scene's section,
+  // "#Incline" after its u64 length) is version 3.
+  const auto stage_end = before_tag("#Incline");
+  older.erase(stage_end - std::ptrdiff_t(sizeof(std::uint32_t)), stage_end);
+  set_version(3);
+  const RunOutput from_v3 = run_incline(s, {}, older);
+  BOOST_TEST(comparable(from_v3.summary) == comparable(straight.summary));
+  BOOST_TEST(identical_tables(from_v3, straight));
 
-  const RunOutput resumed = run_incline(s, {}, v2);
+  // Version 3 less its overlap record (three doubles just before the
+  // engine's section, "#DemSystem") is version 2.
+  const auto record_end = before_tag("#DemSystem");
+  older.erase(record_end - std::ptrdiff_t(3 * sizeof(double)), record_end);
+  set_version(2);
+  const RunOutput resumed = run_incline(s, {}, older);
   BOOST_TEST(identical_tables(resumed, straight));
   const auto& overlap = resumed.summary["largest_overlap"];
   BOOST_TEST(overlap["tracked_from_time"].get<double>() == checkpoints[1].time);

@@ -160,6 +160,7 @@ nlohmann::json comparable_summary(const fs::path& dir) {
   auto js = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
   for (const char* key : {"wall_seconds", "particle_steps_per_second", "finished_at", "resumed_at_steps"}) js.erase(key);
   js["preparation"].erase("settle_wall_seconds");
+  js["preparation"].erase("settle_resumed_at_times");
   return js;
 }
 
@@ -271,6 +272,35 @@ BOOST_AUTO_TEST_CASE(finished_run_extends_with_a_longer_duration) {
   BOOST_TEST(js["resumed_at_steps"] == nlohmann::json::array({25000, 35000}));
   for (const char* file : {"tracers.csv", "profiles.csv", "flow.csv", "snapshots.pvd", "snapshots/state_000002.vtp"})
     BOOST_TEST((read_text(extended / file) == read_text(straight / file)), file);
+}
+
+// Killed while settling, a run resumes from its settling checkpoint to the
+// uninterrupted results.
+BOOST_AUTO_TEST_CASE(run_killed_while_settling_resumes_to_the_uninterrupted_results) {
+  const fs::path scene = write_file("settling.toml", tiny_incline);
+  const std::string args = "run " + scene.string() + " --set run.checkpoint_interval=0.02 --out ";
+  const fs::path straight = work / "settled", resumed = work / "settling";
+  const fs::path partial = resumed.string() + ".partial";
+  for (const auto& p : {straight, resumed, partial}) fs::remove_all(p);
+  const auto r0 = granseg(args + straight.string());
+  BOOST_REQUIRE_MESSAGE(r0.status == 0, r0.output);
+
+  const auto r1 = granseg(args + resumed.string() + " --stop-in-settling");
+  BOOST_TEST(r1.status == 3, r1.output);
+  BOOST_TEST(mentions(r1.output, "of the settling"));
+  BOOST_TEST(!fs::exists(resumed));
+  BOOST_TEST(fs::exists(partial / "checkpoint.bin"));
+  BOOST_TEST(!fs::exists(partial / "snapshots"));  // none before the flow
+
+  const auto r2 = granseg(args + resumed.string() + " --resume");
+  BOOST_REQUIRE_MESSAGE(r2.status == 0, r2.output);
+  BOOST_TEST(mentions(r2.output, "in its settling"));
+  BOOST_TEST(!fs::exists(partial));
+  BOOST_TEST(comparable_summary(resumed) == comparable_summary(straight));
+  for (const char* file : {"tracers.csv", "profiles.csv", "flow.csv", "snapshots.pvd", "snapshots/state_000001.vtp"})
+    BOOST_TEST((read_text(resumed / file) == read_text(straight / file)), file);
+  const auto js = nlohmann::json::parse(std::ifstream(resumed / "summary.json"));
+  BOOST_TEST(js["preparation"]["settle_resumed_at_times"].size() == 1u);
 }
 
 BOOST_AUTO_TEST_CASE(damaged_checkpoints_are_refused) {

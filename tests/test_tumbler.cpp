@@ -199,6 +199,35 @@ BOOST_AUTO_TEST_CASE(resumed_tumbler_run_matches_the_uninterrupted_one) {
   BOOST_TEST(double(whole.summary["energy"]["residual"]) == double(resumed.summary["energy"]["residual"]));
 }
 
+// Stopped in its settling, the drum resumes from the settling checkpoint to
+// the uninterrupted run: the same release of the tracer, the same flow; the
+// settling's energy balance closes (the wall is at rest).
+BOOST_AUTO_TEST_CASE(tumbler_resumed_in_its_settling_matches_the_uninterrupted_one) {
+  SceneDescription s = small_drum();
+  s.run.duration = 0.1;
+  s.run.checkpoint_interval = 0.05;
+  std::vector<std::byte> settling;
+  RunHooks hooks;
+  hooks.checkpoint = [&](const Checkpoint& c) {
+    if (c.stage == CheckpointStage::settling) settling = c.state;  // the last one
+  };
+  const RunOutput whole = run_tumbler(s, hooks);
+  BOOST_TEST_REQUIRE(!settling.empty());
+  const RunOutput resumed = run_tumbler(s, {}, settling);
+  const auto& a = whole.tables[0].table.rows;  // tracers
+  const auto& b = resumed.tables[0].table.rows;
+  BOOST_TEST_REQUIRE(a.size() == b.size());
+  BOOST_TEST(a.front() == b.front(), boost::test_tools::per_element());
+  BOOST_TEST(a.back() == b.back(), boost::test_tools::per_element());
+  BOOST_TEST(double(whole.summary["energy"]["residual"]) == double(resumed.summary["energy"]["residual"]));
+  const auto& pa = whole.summary["preparation"];
+  const auto& pb = resumed.summary["preparation"];
+  BOOST_TEST(pa["tracer_start_xz"] == pb["tracer_start_xz"]);
+  BOOST_TEST(pa["settle_time"] == pb["settle_time"]);
+  BOOST_TEST(pb["settle_resumed_at_times"].size() == 1u);
+  BOOST_TEST(std::abs(double(pa["settle_energy"]["relative_residual"])) < 1e-3);
+}
+
 BOOST_AUTO_TEST_CASE(bad_tumbler_input_names_the_key_and_range) {
   const std::string base = "[scene]\ntype = \"tumbler\"\ndimension = 2\nsize_ratio = 16\n[beads]\ndiameter = 0.002\n";
   try {

@@ -90,7 +90,7 @@ CheckpointHeader checkpoint_header_for(const SceneDescription& scene) {
 void write_checkpoint_header(ArchiveWriter& ar, const CheckpointHeader& h) {
   ar.raw(magic, magic_size);
   ar(h.version, byte_order_mark, h.dimension, h.normal_model, h.friction, h.scene_type, h.scene_json, h.flow_step,
-     h.flow_steps, h.flow_time);
+     h.flow_steps, h.flow_time, static_cast<std::uint32_t>(h.stage));
 }
 
 CheckpointHeader read_checkpoint_header(ArchiveReader& ar) {
@@ -109,6 +109,13 @@ CheckpointHeader read_checkpoint_header(ArchiveReader& ar) {
                                    oldest_resumable_checkpoint_version, checkpoint_format_version));
   if (bom != byte_order_mark) throw ArchiveError("checkpoint written on a machine of the other byte order");
   ar(h.dimension, h.normal_model, h.friction, h.scene_type, h.scene_json, h.flow_step, h.flow_steps, h.flow_time);
+  if (h.version >= 4) {
+    std::uint32_t stage = 0;
+    ar(stage);
+    if (stage > static_cast<std::uint32_t>(CheckpointStage::settling))
+      throw ArchiveError(fmt::format("checkpoint of unknown stage {}", stage));
+    h.stage = static_cast<CheckpointStage>(stage);
+  }
   return h;
 }
 

@@ -10,9 +10,11 @@
 //   string scene type      "incline"
 //   string resolved scene  the JSON of resolved_scene_json(), compact
 //   u64 flow step, u64 flow steps planned, f64 flow time
-// then the scene's own sections (see scene/incline.cpp: "Incline",
-// "FlowSamples", "DemSystem", "end"), each a tagged run of values, arrays
-// length-prefixed.
+//   u32 stage              0 flow, 1 settling (from version 4; before, flow)
+// then the scene's own sections (scene/flow_scene.hpp: the scene's, e.g.
+// "Incline", "DemSystem", "end"), each a tagged run of values, arrays
+// length-prefixed. A settling checkpoint has flow step 0 and the settling's
+// clock as its time.
 //
 // A checkpoint file is that archive, then the driver's JSON (the command
 // line keeps the snapshot list there), then a 32-byte trailer:
@@ -31,12 +33,14 @@
 
 #include "core/archive.hpp"
 #include "scene/description.hpp"
+#include "scene/run_output.hpp"
 
 namespace granseg {
 
 // 2: energy audit; 3: the flow's largest contact overlap (a version 2
-// checkpoint still resumes, its overlap tracked from the resume on).
-inline constexpr std::uint32_t checkpoint_format_version = 3;
+// checkpoint still resumes, its overlap tracked from the resume on);
+// 4: the stage, so that settling is checkpointed too.
+inline constexpr std::uint32_t checkpoint_format_version = 4;
 inline constexpr std::uint32_t oldest_resumable_checkpoint_version = 2;
 
 struct CheckpointHeader {
@@ -48,7 +52,8 @@ struct CheckpointHeader {
   std::string scene_json;          // resolved scene, compact JSON
   std::uint64_t flow_step = 0;     // flow steps done when it was written
   std::uint64_t flow_steps = 0;    // flow steps planned
-  double flow_time = 0;            // simulated flow time [s]
+  double flow_time = 0;            // simulated flow time [s]; while settling, the settling's clock
+  CheckpointStage stage = CheckpointStage::flow;
 };
 
 // The header for a scene about to be saved (version, flags and scene JSON

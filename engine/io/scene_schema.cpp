@@ -243,8 +243,8 @@ std::vector<SchemaKey> make_schema() {
            "a progress line every this many wall-clock seconds"),
       real("run.checkpoint_interval", [](auto& s) -> auto& { return s.run.checkpoint_interval; },
            right_open(0, inf),
-           "flow checkpoint for --resume: at the start of the flow, then at the first sample after every this "
-           "[s] of flow; 0 = none"),
+           "checkpoint for --resume: every this [s] of settling, at the start of the flow, then at the first "
+           "sample after every this [s] of flow; 0 = none"),
       integer("run.threads", [](auto& s) -> auto& { return s.run.threads; }, closed(1, 64),
               "threads of the DEM step; a run is reproducible for a given count, and counts differ at round-off"),
       real("run.max_overlap", [](auto& s) -> auto& { return s.run.max_overlap; }, left_open(0, 1),

@@ -1,9 +1,10 @@
 // What the scenes (incline, tumbler) share: a scene's description, hooks,
 // engine, random stream, preparation record and flow state, and what they do
-// with them alike: the settling loop, putting tracers in the bed, the flow
-// loop with its sampling, snapshot, checkpoint and progress schedule, and the
-// checkpoint archive around the engine's state, and the health check at every
-// sample with the largest overlap it saw.
+// with them alike: the settling loop with its checkpoints, putting tracers in
+// the bed, the flow loop with its sampling, snapshot, checkpoint and progress
+// schedule, the checkpoint archive around the engine's state (of the flow or
+// of the settling), and the health check at every sample with the largest
+// overlap it saw.
 //
 // A scene derives from FlowScene<Scene, Sys, Flow> (CRTP) and provides
 //   static constexpr const char* checkpoint_section;  // the archive's section
@@ -11,11 +12,15 @@
 //                                     // its own fields, after the random stream
 //   void sample();                    // one sample of the flow
 //   std::string progress_detail();    // the end of the flow's progress line
+// and is run as prepare() + begin_flow() + flow(), or restore() + flow() from
+// a flow checkpoint, or restore() + finish_preparation() + begin_flow() +
+// flow() from a settling checkpoint (settling begun by begin_settling()).
 // Flow holds at least step, tracers, tracer_ids, seen_order, walls, flowing,
 // builds0, wall_seconds, resumed_at, energy and samples.tracer_xyz.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -31,6 +36,7 @@
 
 #include "core/archive.hpp"
 #include "io/checkpoint.hpp"
+#include "observables/energy_audit.hpp"
 #include "scene/description.hpp"
 #include "scene/run_output.hpp"
 #include "scene/scene_common.hpp"
@@ -43,11 +49,13 @@ class FlowScene {
   static constexpr int D = Sys::dimension;
   using Vec = typename Sys::Vec;
 
-  // The state of the flow after `flow_.step` steps, as a checkpoint archive.
-  std::vector<std::byte> save() const {
+  // The state after `flow_.step` steps of flow, or in the settling, as a
+  // checkpoint archive.
+  std::vector<std::byte> save(CheckpointStage stage = CheckpointStage::flow) const {
     ArchiveWriter ar;
     CheckpointHeader h = checkpoint_header_for(s_);
-    h.flow_step = flow_.step;
+    h.stage = stage;
+    h.flow_step = stage == CheckpointStage::flow ? flow_.step : 0;
     h.flow_steps = total_steps();
     h.flow_time = sys_.time;
     write_checkpoint_header(ar, h);
@@ -55,38 +63,55 @@ class FlowScene {
     std::ostringstream rng;
     rng << rng_;
     ar(rng.str());
-    Scene::archive_scene_fields(scene(), ar);
-    ar(preparation_.dump(), flow_, overlap_);
+    if (stage == CheckpointStage::flow) {
+      Scene::archive_scene_fields(scene(), ar);
+      ar(preparation_.dump(), flow_, overlap_);
+    } else {
+      ar(preparation_.dump(), next_id_, settle_);
+    }
     sys_.save(ar);
     ar.section("end");
     return ar.take();
   }
 
-  // Replaces prepare() + begin_flow(). Throws InputError when the checkpoint
-  // is of another scene (naming the first differing key), ArchiveError when
-  // it cannot be read.
-  void restore(std::span<const std::byte> bytes) {
+  // Replaces prepare() + begin_flow() for a flow checkpoint, and the
+  // preparation up to the checkpoint for a settling one: the scene then
+  // goes on with finish_preparation(). Returns the checkpoint's stage.
+  // Throws InputError when the checkpoint is of another scene (naming the
+  // first differing key), ArchiveError when it cannot be read.
+  CheckpointStage restore(std::span<const std::byte> bytes) {
     ArchiveReader ar(bytes);
     const CheckpointHeader h = read_checkpoint_header(ar);
     check_checkpoint_scene(s_, h, s_.source.empty() ? std::string("scene") : s_.source);
     ar.section(Scene::checkpoint_section);
     std::string rng, preparation;
     ar(rng);
-    Scene::archive_scene_fields(scene(), ar);
-    ar(preparation, flow_);
-    if (h.version >= 3) ar(overlap_);
-    else overlap_ = {.tracked_from_time = h.flow_time};  // written before the record was kept
+    if (h.stage == CheckpointStage::flow) {
+      Scene::archive_scene_fields(scene(), ar);
+      ar(preparation, flow_);
+      if (h.version >= 3) ar(overlap_);
+      else overlap_ = {.tracked_from_time = h.flow_time};  // written before the record was kept
+    } else {
+      ar(preparation, next_id_, settle_);
+    }
     std::istringstream(rng) >> rng_;
     preparation_ = nlohmann::json::parse(preparation);
     sys_.restore(ar);
     ar.section("end");
     if (!ar.at_end()) throw ArchiveError("unexpected bytes after the end of the checkpoint");
+    if (h.stage == CheckpointStage::settling) {
+      if (h.flow_step != 0 || settle_.start_step > sys_.steps)
+        throw ArchiveError("inconsistent settling state in the checkpoint");
+      settle_.resumed_at_times.push_back(sys_.time);
+      return h.stage;
+    }
     if (flow_.step != h.flow_step || flow_.tracers.size() != flow_.tracer_ids.size() ||
         flow_.samples.tracer_xyz.size() != flow_.tracers.size())
       throw ArchiveError("inconsistent flow state in the checkpoint");
     for (const auto t : flow_.tracers)
       if (t >= sys_.p.size()) throw ArchiveError("inconsistent flow state in the checkpoint (tracer index)");
     flow_.resumed_at.push_back(flow_.step);
+    return h.stage;
   }
 
  protected:
@@ -111,6 +136,20 @@ class FlowScene {
   };
   OverlapRecord overlap_;
 
+  // The settling's own state, which its checkpoints keep.
+  struct SettleRecord {
+    double start_time = 0;     // sys_.time when the settling began [s]
+    std::uint64_t start_step = 0;  // sys_.steps then
+    double wall_seconds = 0;   // its wall time, earlier sessions of a resumed run included
+    EnergyAudit energy;        // from its start
+    std::vector<double> resumed_at_times;  // the settling clock at each resume [s]
+    template <class Self, class Ar>
+    static void archive_fields(Self& s, Ar& ar) {
+      ar(s.start_time, s.start_step, s.wall_seconds, s.energy, s.resumed_at_times);
+    }
+  };
+  SettleRecord settle_;
+
   // The engine's health check at a sample of `phase` ("flow", "rotation"):
   // throws, naming the step and time, when it fails; keeps the largest overlap.
   void check_health(std::string_view phase) {
@@ -133,22 +172,60 @@ class FlowScene {
   }
   double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
 
-  // Steps in chunks of 0.01 s until done() (asked from t = 0.1 s on) or
-  // until max_time, reporting as "settling". Returns whether done() came.
+  // The settling begins here, with the engine set for it (gravity, walls,
+  // reset): its record starts from the engine's state.
+  void begin_settling() {
+    settle_ = {};
+    settle_.start_time = sys_.time;
+    settle_.start_step = sys_.steps;
+    settle_.energy.begin(sys_.energy_state(), sys_.energy_dissipated());
+  }
+
+  // The settling's record in the preparation's: time, wall time, energy
+  // balance, and the settling clock at each resume.
+  void record_settling() {
+    preparation_["settle_time"] = sys_.time;
+    preparation_["dem_settle_time"] = sys_.time - settle_.start_time;
+    preparation_["settle_wall_seconds"] = settle_.wall_seconds;
+    preparation_["settle_energy"] = to_json(settle_.energy.balance(sys_.energy_state(), sys_.energy_dissipated()));
+    preparation_["settle_resumed_at_times"] = settle_.resumed_at_times;
+  }
+
+  // Steps in chunks of 0.01 s (from begin_settling() or the settling
+  // checkpoint resumed) until done() (asked from t = 0.1 s on) or until
+  // max_time, reporting as "settling", with a settling checkpoint at the
+  // first chunk's end at or after each run.checkpoint_interval of settling.
+  // Returns whether done() came.
   template <class Done, class Detail>
-  bool settle_until(double max_time, SceneClock::time_point t0, Done&& done, Detail&& detail) {
+  bool settle_until(double max_time, Done&& done, Detail&& detail) {
+    const auto t0 = SceneClock::now();
+    const double wall_before = settle_.wall_seconds;
+    const std::uint64_t steps0 = sys_.steps;
     auto last_report = t0;
     const std::uint64_t chunk = std::max<std::uint64_t>(1, std::llround(0.01 / sys_.dt));
+    const std::uint64_t check_every = hooks_.checkpoint ? steps_per(s_.run.checkpoint_interval) : 0;
+    bool settled = false;
     while (sys_.time < max_time) {
       for (std::uint64_t k = 0; k < chunk; ++k) sys_.step();
-      if (sys_.time > 0.1 && done()) return true;
+      if (sys_.time > 0.1 && done()) {
+        settled = true;
+        break;
+      }
+      // Counted in steps from the settling's start, so that a resumed
+      // settling keeps the schedule.
+      const std::uint64_t n = sys_.steps - settle_.start_step;
+      if (check_every && n / check_every > (n - chunk) / check_every) {
+        settle_.wall_seconds = wall_before + seconds_since(t0);
+        hooks_.checkpoint({save(CheckpointStage::settling), 0, total_steps(), sys_.time, CheckpointStage::settling});
+      }
       if (hooks_.progress && seconds_since(last_report) > s_.run.progress_interval) {
         last_report = SceneClock::now();
-        const double rate = sys_.steps / seconds_since(t0);
+        const double rate = double(sys_.steps - steps0) / seconds_since(t0);
         hooks_.progress({"settling", sys_.time, max_time, rate, (max_time - sys_.time) / sys_.dt / rate, detail()});
       }
     }
-    return false;
+    settle_.wall_seconds = wall_before + seconds_since(t0);
+    return settled;
   }
 
   // Removes the flowing beads that overlap a tracer of radius rt to be put

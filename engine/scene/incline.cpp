@@ -22,8 +22,6 @@
 namespace granseg {
 namespace {
 
-using Clock = SceneClock;
-
 // Hybrid fill (incline.fill = "hybrid"): the handover criterion and its
 // measurements are in scene/hybrid_fill.hpp (kHandoverRate, kHandoverWindow).
 
@@ -105,11 +103,17 @@ class Incline : public FlowScene<Incline<Sys>, Sys, FlowState<Sys::dimension>> {
       place_beads_at_random();
       preparation_["fill"] = s_.incline.fill == InclineFill::hybrid ? "hybrid" : "dem";
       if (s_.incline.fill == InclineFill::hybrid) fill_event_driven();
+      begin_settling();
       settle();
     }
-    bool has_tracers = false;
-    for (int t : sys_.p.type) has_tracers |= t == BeadType::tracer;
-    if (!has_tracers) release_tracers();
+    release_tracers_unless_given();
+  }
+
+  // The rest of prepare() when resumed from a settling checkpoint: the
+  // settling to its end, then the tracers.
+  void finish_preparation() {
+    settle();
+    release_tracers_unless_given();
   }
 
   // The flow: begin_flow() tilts and takes the first sample (and snapshot and
@@ -278,25 +282,29 @@ class Incline : public FlowScene<Incline<Sys>, Sys, FlowState<Sys::dimension>> {
   // Falls under vertical gravity on the sticky plane until the kinetic energy
   // per mobile bead is below incline.settle_kinetic_energy (not before 0.1 s
   // from the placement; the hybrid fill's DEM stage starts at its handover time).
-  void settle() {
-    const double t_start = sys_.time;
+  void begin_settling() {
     sys_.gravity.setZero();
     sys_.gravity[D - 1] = -s_.material.gravity;
     sys_.sticky_plane = true;
     sys_.reset();
-    EnergyAudit audit;
-    audit.begin(sys_.energy_state(), sys_.energy_dissipated());
-    const auto t0 = Clock::now();
+    Base::begin_settling();
+  }
+
+  void settle() {
     const bool settled = this->settle_until(
-        s_.incline.settle_max_time, t0,
+        s_.incline.settle_max_time,
         [&] { return mobile_kinetic_energy_per_bead() < s_.incline.settle_kinetic_energy; }, [] { return std::string(); });
+    this->record_settling();
     preparation_["settled"] = settled;
-    preparation_["settle_time"] = sys_.time;
-    preparation_["dem_settle_time"] = sys_.time - t_start;
     preparation_["settle_steps"] = sys_.steps;
-    preparation_["settle_wall_seconds"] = seconds_since(t0);
     preparation_["settle_kinetic_energy_per_bead"] = mobile_kinetic_energy_per_bead();
-    preparation_["settle_energy"] = to_json(audit.balance(sys_.energy_state(), sys_.energy_dissipated()));
+  }
+
+  // A LAMMPS data file may give the tracers; otherwise they are released now.
+  void release_tracers_unless_given() {
+    bool has_tracers = false;
+    for (int t : sys_.p.type) has_tracers |= t == BeadType::tracer;
+    if (!has_tracers) release_tracers();
   }
 
   double top_of_flowing(const Vec& axis_point, double radius) const {
@@ -570,8 +578,9 @@ RunOutput run_incline(const SceneDescription& s, const RunHooks& hooks, std::spa
     if (resume_from.empty()) {
       scene.prepare();
       scene.begin_flow();
-    } else {
-      scene.restore(resume_from);
+    } else if (scene.restore(resume_from) == CheckpointStage::settling) {
+      scene.finish_preparation();
+      scene.begin_flow();
     }
     return scene.flow();
   });

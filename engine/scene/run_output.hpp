@@ -50,15 +50,21 @@ struct Progress {
   std::string detail;      // e.g. the first tracer's height, to watch a long run
 };
 
+// Where in a run a checkpoint was taken: in the preparation's settling
+// (before the tracers are released) or in the flow.
+enum class CheckpointStage : std::uint32_t { flow = 0, settling = 1 };
+
 // Everything the run needs to continue exactly from here, as an in-memory
-// archive (header and layout: io/checkpoint.hpp). Handed out at the start of
-// the flow and every run.checkpoint_interval; passing `state` back to the
-// scene's run function continues the run bitwise as if never interrupted.
+// archive (header and layout: io/checkpoint.hpp). Handed out every
+// run.checkpoint_interval of settling time, at the start of the flow and
+// every run.checkpoint_interval of flow; passing `state` back to the scene's
+// run function continues the run bitwise as if never interrupted.
 struct Checkpoint {
   std::vector<std::byte> state;
-  std::uint64_t step = 0;         // flow steps done
+  std::uint64_t step = 0;         // flow steps done (0 while settling)
   std::uint64_t total_steps = 0;  // flow steps planned
-  double time = 0;                // simulated flow time [s]
+  double time = 0;                // simulated flow time [s]; while settling, the settling's clock
+  CheckpointStage stage = CheckpointStage::flow;
 };
 
 // A hook may throw to stop the run (the exception leaves the run function);

@@ -21,8 +21,6 @@
 namespace granseg {
 namespace {
 
-using Clock = SceneClock;
-
 // Area of the disk of radius a below the line z = h.
 double segment_area(double a, double h) {
   h = std::clamp(h, -a, a);
@@ -89,6 +87,13 @@ class Tumbler : public FlowScene<Tumbler<Sys>, Sys, TumblerFlowState<Sys::dimens
     place_beads_at_random();
     preparation_["fill"] = s_.tumbler.fill == TumblerFill::hybrid ? "hybrid" : "dem";
     if (s_.tumbler.fill == TumblerFill::hybrid) fill_event_driven();
+    begin_settling();
+    finish_preparation();
+  }
+
+  // The rest of prepare() from the settling begun (or resumed from a
+  // settling checkpoint): the settling to its end, then the tracers.
+  void finish_preparation() {
     settle();
     release_tracers();
   }
@@ -259,25 +264,25 @@ class Tumbler : public FlowScene<Tumbler<Sys>, Sys, TumblerFlowState<Sys::dimens
       throw std::runtime_error(fmt::format("event-driven fill: {} beads left the drum", outside));
   }
 
-  // Falls under gravity in the drum at rest (the hybrid fill's DEM stage
-  // starts at its handover time).
-  void settle() {
-    const double t_start = sys_.time;
+  // The beads fall under gravity in the drum at rest (the hybrid fill's DEM
+  // stage starts at its handover time).
+  void begin_settling() {
     sys_.gravity.setZero();
     sys_.gravity[vz] = -s_.material.gravity;
     sys_.walls.omega = 0.0;
     sys_.reset();
-    const auto t0 = Clock::now();
+    Base::begin_settling();
+  }
+
+  void settle() {
     const bool settled = this->settle_until(
-        s_.tumbler.settle_max_time, t0, [&] { return mean_speed() < s_.tumbler.settle_speed; },
+        s_.tumbler.settle_max_time, [&] { return mean_speed() < s_.tumbler.settle_speed; },
         [&] { return fmt::format("mean speed {:.3g} m/s", mean_speed()); });
     if (const std::string problem = sys_.health_check().problem; !problem.empty())
       throw std::runtime_error("tumbler settling: " + problem);
-    preparation_["settle_time"] = sys_.time;
-    preparation_["dem_settle_time"] = sys_.time - t_start;
+    this->record_settling();
     preparation_["settled"] = settled;
     preparation_["settle_mean_speed"] = mean_speed();
-    preparation_["settle_wall_seconds"] = seconds_since(t0);
   }
 
   // The measure of small beads whose centres are within `radius` of x.
@@ -557,8 +562,9 @@ RunOutput run_tumbler(const SceneDescription& s, const RunHooks& hooks, std::spa
     if (resume_from.empty()) {
       scene.prepare();
       scene.begin_flow();
-    } else {
-      scene.restore(resume_from);
+    } else if (scene.restore(resume_from) == CheckpointStage::settling) {
+      scene.finish_preparation();
+      scene.begin_flow();
     }
     return scene.flow();
   });
