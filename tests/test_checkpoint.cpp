@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include "dem/dem_system.hpp"
@@ -221,6 +222,50 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_continues_bitwise_on_two_threads, 
   restored_system_continues_bitwise_on<T::value>(2);
 }
 
+// Restored with another skin (integration.skin may change on resume), a
+// system continues with the same contacts: the list is rebuilt at once, and
+// the run then differs from the uninterrupted one at round-off only (the
+// builds and reorders move, and with them the order of the force sums).
+BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_with_another_skin_continues_to_round_off, T, Dims) {
+  constexpr int D = T::value;
+  const int steps = 3000;
+  auto straight = periodic_gas<D>(7);
+  for (int k = 0; k < steps / 2; ++k) straight.step();
+  ArchiveWriter ar;
+  straight.save(ar);
+  const ByteBuffer saved = ar.take();
+  System<D> resumed;
+  ArchiveReader in(saved);
+  resumed.restore(in);
+  const double skin = straight.pairs.skin;
+  const std::size_t builds = resumed.rebuilds();
+  resumed.change_skin(3 * skin);
+  BOOST_TEST(resumed.rebuilds() == builds + 1);  // rebuilt at once
+  BOOST_TEST(resumed.pairs.small.pairs.size() > straight.pairs.small.pairs.size());
+  for (int k = 0; k < steps / 2; ++k) straight.step(), resumed.step();
+
+  BOOST_TEST(resumed.rebuilds() - builds < straight.rebuilds() - builds);  // the schedule moved
+  // Same beads (matched by id: the reorders differ), to round-off; the bed
+  // moves by about a diameter over these steps.
+  std::map<std::int64_t, std::size_t> at;
+  for (std::size_t i = 0; i < resumed.p.size(); ++i) at[resumed.p.id[i]] = i;
+  const double d = 2 * straight.p.radius[0];
+  double worst = 0.0, moved = 0.0;
+  for (std::size_t i = 0; i < straight.p.size(); ++i) {
+    const std::size_t j = at.at(straight.p.id[i]);
+    worst = std::max(worst, (straight.unwrapped(i) - resumed.unwrapped(j)).norm());
+    moved = std::max(moved, straight.p.v[i].norm() * straight.dt * steps / 2);
+  }
+  BOOST_TEST_MESSAGE("D=" << D << ": largest difference " << worst / d << " d after " << steps / 2
+                          << " steps with a 3x skin; fastest bead would move " << moved / d << " d");
+  BOOST_TEST(worst < 1e-9 * d);
+  BOOST_TEST(moved > 0.01 * d);  // the comparison is not of beads at rest
+  std::size_t contacts_a = 0, contacts_b = 0;
+  for (const auto& st : straight.pairs.small.state) contacts_a += st.overlap > 0;
+  for (const auto& st : resumed.pairs.small.state) contacts_b += st.overlap > 0;
+  BOOST_TEST(contacts_a == contacts_b);
+}
+
 BOOST_AUTO_TEST_CASE_TEMPLATE(bad_archives_are_refused, T, Dims) {
   constexpr int D = T::value;
   auto sys = periodic_gas<D>(3);
@@ -353,6 +398,23 @@ void resumed_in_its_settling_equals_uninterrupted() {
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(incline_resumed_in_its_settling_equals_uninterrupted, T, Dims) {
   resumed_in_its_settling_equals_uninterrupted<T::value>();
+}
+
+// An incline resumed with another skin is not refused and runs its course
+// with fewer list builds (the command line's summary then gives the skin it
+// ended with, as it does the thread count). Its round-off differences grow,
+// as a dense flow's do, to a decorrelated flow of the same statistics: 0.4 %
+// apart in mean velocity after 0.04 s here (to round-off: the test above).
+BOOST_AUTO_TEST_CASE(incline_resumed_with_another_skin_matches_to_round_off) {
+  const SceneDescription s = checkpointed_bed<3>();
+  const RunOutput straight = run_incline(s, {});
+  SceneDescription wider = s;
+  wider.integration.skin = 2 * s.integration.skin;
+  const RunOutput resumed = run_incline(wider, {}, first_checkpoint(s).state);
+  BOOST_TEST(resumed.summary["steps"] == straight.summary["steps"]);
+  BOOST_TEST(resumed.summary["neighbour_rebuilds"].get<double>() < straight.summary["neighbour_rebuilds"].get<double>());
+  BOOST_TEST(resumed.summary["mean_velocity"].get<double>() ==
+             straight.summary["mean_velocity"].get<double>(), boost::test_tools::tolerance(0.05));
 }
 
 BOOST_AUTO_TEST_CASE(resume_with_another_scene_is_refused) {
@@ -546,12 +608,13 @@ BOOST_AUTO_TEST_CASE(same_seed_same_results_other_seed_differs) {
   BOOST_TEST(!identical_tables(a, run_incline(s, {})));
 }
 
-// A resumed run may change its output intervals, its thread count and its
-// health limit, not its physics.
-BOOST_AUTO_TEST_CASE(resume_allows_intervals_and_threads_only) {
+// A resumed run may change its output intervals, its thread count, its
+// list skin and its health limit, not its physics.
+BOOST_AUTO_TEST_CASE(resume_allows_intervals_threads_and_skin_only) {
   granseg::SceneDescription a = granseg::parse_scene("[scene]\ntype = \"incline\"\ndimension = 2\n", "a.toml");
   granseg::SceneDescription b = a;
   b.run.threads = 2;
+  b.integration.skin = 2 * a.integration.skin;  // the pairs listed, not the contacts
   b.run.checkpoint_interval = 2 * a.run.checkpoint_interval;
   b.run.max_overlap = 2 * a.run.max_overlap;  // decides only whether the run stops
   BOOST_TEST(!granseg::first_scene_difference(granseg::resolved_scene_json(b), granseg::resolved_scene_json(a)));

@@ -130,6 +130,18 @@ class DemSystem {
 
   void set_skin(double skin) { pairs.skin = skin; }
 
+  // Another skin for a restored system (integration.skin may change on
+  // resume): the list is rebuilt now with it, contact histories kept. The
+  // contacts and their forces are the same for any skin; the list-build and
+  // reordering schedule moves, so from here the run differs at round-off
+  // from one that kept its skin.
+  void change_skin(double skin) {
+    if (skin == pairs.skin) return;
+    pairs.skin = skin;
+    rebuild();
+    prediction_ = {};
+  }
+
   // Call after beads are added, removed or reordered: wraps, rebuilds the
   // list from scratch (history lost) and evaluates forces.
   // Contacts present at a reset are taken as established: no entry correction.

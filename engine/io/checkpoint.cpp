@@ -121,7 +121,7 @@ CheckpointHeader read_checkpoint_header(ArchiveReader& ar) {
 
 bool key_may_change_on_resume(std::string_view dotted_key) {
   return dotted_key == "run.progress_interval" || dotted_key == "run.checkpoint_interval" ||
-         dotted_key == "run.threads" || dotted_key == "run.max_overlap";
+         dotted_key == "run.threads" || dotted_key == "run.max_overlap" || dotted_key == "integration.skin";
 }
 
 std::optional<SceneDifference> first_scene_difference(const nlohmann::json& here, const nlohmann::json& checkpoint) {

@@ -69,8 +69,9 @@ CheckpointHeader read_checkpoint_header(ArchiveReader& ar);
 // Keys that may change between a run and its resumption: they do not touch
 // the results (run.progress_interval, run.checkpoint_interval; run.max_overlap,
 // which only decides whether the run stops), or only at round-off
-// (run.threads: a long run can move to more cores; from then on it differs at
-// round-off from one that kept its thread count).
+// (run.threads: a long run can move to more cores; integration.skin: the
+// pairs listed, not the contacts; from then on it differs at round-off from
+// one that kept its thread count and skin).
 bool key_may_change_on_resume(std::string_view dotted_key);
 
 struct SceneDifference {

@@ -99,6 +99,7 @@ class FlowScene {
     sys_.restore(ar);
     ar.section("end");
     if (!ar.at_end()) throw ArchiveError("unexpected bytes after the end of the checkpoint");
+    sys_.change_skin(s_.integration.skin * s_.beads.diameter);  // as configure_contact() sets it
     if (h.stage == CheckpointStage::settling) {
       if (h.flow_step != 0 || settle_.start_step > sys_.steps)
         throw ArchiveError("inconsistent settling state in the checkpoint");
