@@ -203,9 +203,20 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
     PvdCollection pvd(dir.path("snapshots.pvd"));
     int snap_index = 0;
     CheckpointFile resume;
+    // The run's resumes: where each began, by which granseg, and the keys it
+    // changed; kept in the checkpoints' driver part, given in the summary.
+    nlohmann::json resumes = nlohmann::json::array();
     if (dir.resuming()) {
       resume = read_checkpoint_file(dir.checkpoint_path());
       check_checkpoint_scene(scene, resume.header, scene_path);
+      if (resume.driver.contains("resumes")) resumes = resume.driver.at("resumes");
+      resumes.push_back(
+          {{"stage", resume.header.stage == CheckpointStage::settling ? "settling" : "flow"},
+           {"flow_step", resume.header.flow_step},
+           {"time", resume.header.flow_time},
+           {"git_revision", build_info::git_revision},
+           {"changed", keys_changed_on_resume(resolved_scene_json(scene),
+                                              nlohmann::json::parse(resume.header.scene_json))}});
       // The snapshots the checkpoint knows of; later ones (written after it,
       // before the interruption) are made again, identically.
       std::vector<std::string> kept;
@@ -246,7 +257,8 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
       maybe_stop(s.step);
     };
     hooks.checkpoint = [&](const Checkpoint& c) {
-      write_checkpoint_file(dir.checkpoint_path(), c.state, {{"snapshots", pvd_entries_json(pvd)}});
+      write_checkpoint_file(dir.checkpoint_path(), c.state,
+                            {{"snapshots", pvd_entries_json(pvd)}, {"resumes", resumes}});
       end_state_kept = c.stage == CheckpointStage::flow && c.step == c.total_steps;
       if (c.stage == CheckpointStage::settling) {
         if (options.stop_in_settling)
@@ -264,6 +276,7 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
     }
     std::fputc('\n', stderr);
     summary = std::move(out.summary);
+    summary["resumes"] = resumes;
     for (const auto& t : out.tables) write_csv(dir.path(t.name + ".csv"), t.table);
   }
   summary.update(provenance(scene));

@@ -158,7 +158,8 @@ std::string read_text(const fs::path& p) {
 // summary.json less what depends on the wall clock or on the interruption.
 nlohmann::json comparable_summary(const fs::path& dir) {
   auto js = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
-  for (const char* key : {"wall_seconds", "particle_steps_per_second", "finished_at", "resumed_at_steps"}) js.erase(key);
+  for (const char* key : {"wall_seconds", "particle_steps_per_second", "finished_at", "resumed_at_steps", "resumes"})
+    js.erase(key);
   js["preparation"].erase("settle_wall_seconds");
   js["preparation"].erase("settle_resumed_at_times");
   return js;
@@ -217,6 +218,15 @@ BOOST_AUTO_TEST_CASE(killed_run_resumes_to_the_uninterrupted_results) {
   BOOST_TEST(same_but_interval(comparable_summary(resumed)) == same_but_interval(comparable_summary(straight)));
   const auto js = nlohmann::json::parse(std::ifstream(resumed / "summary.json"));
   BOOST_TEST(js["resumed_at_steps"] == nlohmann::json::array({10000}));
+  // The resume is in the summary: where, by which granseg, what it changed.
+  BOOST_TEST_REQUIRE(js["resumes"].size() == 1u);
+  const auto& resume = js["resumes"][0];
+  BOOST_TEST(resume["stage"] == "flow");
+  BOOST_TEST(resume["flow_step"] == 10000);
+  BOOST_TEST(resume["git_revision"] == js["git_revision"]);
+  BOOST_TEST(resume["changed"] ==
+             nlohmann::json({{"run.checkpoint_interval", {{"checkpoint", 0.02}, {"now", 0.0}}}}));
+  BOOST_TEST(nlohmann::json::parse(std::ifstream(straight / "summary.json"))["resumes"].empty());
   for (const char* file : {"tracers.csv", "profiles.csv", "flow.csv", "snapshots.pvd", "snapshots/state_000000.vtp",
                            "snapshots/state_000001.vtp", "snapshots/state_000002.vtp"})
     BOOST_TEST((read_text(resumed / file) == read_text(straight / file)), file);
@@ -270,6 +280,9 @@ BOOST_AUTO_TEST_CASE(finished_run_extends_with_a_longer_duration) {
   BOOST_TEST(comparable_summary(extended) == comparable_summary(straight));
   const auto js = nlohmann::json::parse(std::ifstream(extended / "summary.json"));
   BOOST_TEST(js["resumed_at_steps"] == nlohmann::json::array({25000, 35000}));
+  BOOST_TEST_REQUIRE(js["resumes"].size() == 2u);  // the extension, and its resume after the kill
+  BOOST_TEST(js["resumes"][0]["changed"] == nlohmann::json({{"run.duration", {{"checkpoint", 0.05}, {"now", 0.07}}}}));
+  BOOST_TEST(js["resumes"][1]["changed"] == nlohmann::json::object());
   for (const char* file : {"tracers.csv", "profiles.csv", "flow.csv", "snapshots.pvd", "snapshots/state_000002.vtp"})
     BOOST_TEST((read_text(extended / file) == read_text(straight / file)), file);
 }
@@ -301,6 +314,9 @@ BOOST_AUTO_TEST_CASE(run_killed_while_settling_resumes_to_the_uninterrupted_resu
     BOOST_TEST((read_text(resumed / file) == read_text(straight / file)), file);
   const auto js = nlohmann::json::parse(std::ifstream(resumed / "summary.json"));
   BOOST_TEST(js["preparation"]["settle_resumed_at_times"].size() == 1u);
+  BOOST_TEST_REQUIRE(js["resumes"].size() == 1u);
+  BOOST_TEST(js["resumes"][0]["stage"] == "settling");
+  BOOST_TEST(js["resumes"][0]["flow_step"] == 0);
 }
 
 BOOST_AUTO_TEST_CASE(damaged_checkpoints_are_refused) {

@@ -144,6 +144,19 @@ std::optional<SceneDifference> first_scene_difference(const nlohmann::json& here
   return std::nullopt;
 }
 
+nlohmann::json keys_changed_on_resume(const nlohmann::json& here, const nlohmann::json& checkpoint) {
+  nlohmann::json changed = nlohmann::json::object();
+  for (const auto& key : scene_schema()) {
+    if (!key_may_change_on_resume(key.key) && key.key != "run.duration") continue;
+    const nlohmann::json* a = lookup(here, key.table(), key.name());
+    const nlohmann::json* b = lookup(checkpoint, key.table(), key.name());
+    if (a && b && *a == *b) continue;
+    changed[std::string(key.key)] = {{"checkpoint", b ? *b : nlohmann::json(nullptr)},
+                                     {"now", a ? *a : nlohmann::json(nullptr)}};
+  }
+  return changed;
+}
+
 void check_checkpoint_scene(const SceneDescription& scene, const CheckpointHeader& header, const std::string& source) {
   nlohmann::json stored;
   try {

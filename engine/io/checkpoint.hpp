@@ -85,6 +85,10 @@ struct SceneDifference {
 // default there.
 std::optional<SceneDifference> first_scene_difference(const nlohmann::json& here, const nlohmann::json& checkpoint);
 
+// The keys that a resume changed (those that may: key_may_change_on_resume,
+// and run.duration), as {"dotted.key": {"checkpoint": value, "now": value}}.
+nlohmann::json keys_changed_on_resume(const nlohmann::json& here, const nlohmann::json& checkpoint);
+
 // Throws InputError(source, key, ...) when the scene is not the checkpoint's
 // (the first differing key), or its type, dimension or model flags differ.
 // run.duration alone may differ, as long as it does not end the run before
