@@ -8,10 +8,10 @@
 //   granseg keys
 // Exit status: 0 success, 2 bad input (the message names file, key, range;
 // also a checkpoint that cannot be resumed), 3 stopped by a testing option
-// (--stop-after-steps, --stop-in-settling), 1 any other failure. A failed run leaves no results
-// directory behind, except DIR.partial when it holds a checkpoint (to be
-// continued with --resume). A finished run is extended with --resume and a
-// longer run.duration.
+// (--stop-after-steps, --stop-in-settling), 1 any other failure. A failed
+// run leaves no results directory behind, except DIR.partial when it holds a
+// checkpoint (to be continued with --resume). A finished run is extended
+// with --resume and a longer run.duration.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -241,7 +241,8 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
                                  resume.header.flow_step, resume.header.flow_time, scene.run.duration);
     }
     const auto maybe_stop = [&](std::uint64_t step) {
-      if (options.stop_after_steps && step >= options.stop_after_steps) throw StopRequested{fmt::format("flow step {} (--stop-after-steps)", step)};
+      if (options.stop_after_steps && step >= options.stop_after_steps)
+        throw StopRequested{fmt::format("flow step {} (--stop-after-steps)", step)};
     };
     RunHooks hooks;
     hooks.progress = print_progress;
@@ -532,8 +533,8 @@ int main(int argc, char** argv) {
       ->group("");  // hidden
   run->footer(
       "An interrupted incline or tumbler run leaves DIR.partial with its last checkpoint (scene key "
-      "run.checkpoint_interval, of the settling's time and of the flow's); run the same command again with --resume to continue it: the results are "
-      "those of an uninterrupted run. A finished run keeps its end state as DIR/final_checkpoint.bin: the same "
+      "run.checkpoint_interval, of the settling's time and of the flow's); run the same command again with "
+      "--resume to continue it: the results are those of an uninterrupted run. A finished run keeps its end state as DIR/final_checkpoint.bin: the same "
       "command with --resume --set run.duration=LONGER extends it (DIR is replaced once the longer run has "
       "finished), with the results of a run given the longer duration from the start. Exit status: 0 done; 2 "
       "bad input, or a checkpoint that cannot be resumed; 1 other failure.");

@@ -412,7 +412,8 @@ BOOST_AUTO_TEST_CASE(incline_resumed_with_another_skin_matches_to_round_off) {
   wider.integration.skin = 2 * s.integration.skin;
   const RunOutput resumed = run_incline(wider, {}, first_checkpoint(s).state);
   BOOST_TEST(resumed.summary["steps"] == straight.summary["steps"]);
-  BOOST_TEST(resumed.summary["neighbour_rebuilds"].get<double>() < straight.summary["neighbour_rebuilds"].get<double>());
+  BOOST_TEST(resumed.summary["neighbour_rebuilds"].get<double>() <
+             straight.summary["neighbour_rebuilds"].get<double>());
   BOOST_TEST(resumed.summary["mean_velocity"].get<double>() ==
              straight.summary["mean_velocity"].get<double>(), boost::test_tools::tolerance(0.05));
 }
