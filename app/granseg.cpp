@@ -203,12 +203,16 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
     PvdCollection pvd(dir.path("snapshots.pvd"));
     int snap_index = 0;
     CheckpointFile resume;
-    // The run's resumes: where each began, by which granseg, and the keys it
-    // changed; kept in the checkpoints' driver part, given in the summary.
+    // The granseg that started the run, and the run's resumes: where each
+    // began, by which granseg, and the keys it changed; kept in the
+    // checkpoints' driver part, given in the summary (a checkpoint written
+    // before they were kept: the start unknown, the list begun at its resume).
+    nlohmann::json started_by = build_info::git_revision;
     nlohmann::json resumes = nlohmann::json::array();
     if (dir.resuming()) {
       resume = read_checkpoint_file(dir.checkpoint_path());
       check_checkpoint_scene(scene, resume.header, scene_path);
+      started_by = resume.driver.value("started_by", nlohmann::json(nullptr));
       if (resume.driver.contains("resumes")) resumes = resume.driver.at("resumes");
       resumes.push_back(
           {{"stage", resume.header.stage == CheckpointStage::settling ? "settling" : "flow"},
@@ -259,7 +263,8 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
     };
     hooks.checkpoint = [&](const Checkpoint& c) {
       write_checkpoint_file(dir.checkpoint_path(), c.state,
-                            {{"snapshots", pvd_entries_json(pvd)}, {"resumes", resumes}});
+                            {{"snapshots", pvd_entries_json(pvd)}, {"started_by", started_by},
+                             {"resumes", resumes}});
       end_state_kept = c.stage == CheckpointStage::flow && c.step == c.total_steps;
       if (c.stage == CheckpointStage::settling) {
         if (options.stop_in_settling)
@@ -277,6 +282,7 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
     }
     std::fputc('\n', stderr);
     summary = std::move(out.summary);
+    summary["started_by"] = started_by;
     summary["resumes"] = resumes;
     for (const auto& t : out.tables) write_csv(dir.path(t.name + ".csv"), t.table);
   }

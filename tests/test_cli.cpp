@@ -158,7 +158,8 @@ std::string read_text(const fs::path& p) {
 // summary.json less what depends on the wall clock or on the interruption.
 nlohmann::json comparable_summary(const fs::path& dir) {
   auto js = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
-  for (const char* key : {"wall_seconds", "particle_steps_per_second", "finished_at", "resumed_at_steps", "resumes"})
+  for (const char* key :
+       {"wall_seconds", "particle_steps_per_second", "finished_at", "resumed_at_steps", "resumes", "started_by"})
     js.erase(key);
   js["preparation"].erase("settle_wall_seconds");
   js["preparation"].erase("settle_resumed_at_times");
@@ -224,6 +225,7 @@ BOOST_AUTO_TEST_CASE(killed_run_resumes_to_the_uninterrupted_results) {
   BOOST_TEST(resume["stage"] == "flow");
   BOOST_TEST(resume["flow_step"] == 10000);
   BOOST_TEST(resume["git_revision"] == js["git_revision"]);
+  BOOST_TEST(js["started_by"] == js["git_revision"]);  // this build started it too
   BOOST_TEST(resume["changed"] ==
              nlohmann::json({{"run.checkpoint_interval", {{"checkpoint", 0.02}, {"now", 0.0}}}}));
   BOOST_TEST(nlohmann::json::parse(std::ifstream(straight / "summary.json"))["resumes"].empty());

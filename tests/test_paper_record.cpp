@@ -191,6 +191,23 @@ BOOST_AUTO_TEST_CASE(a_recorded_tumbler_passes_or_fails_against_the_paper) {
   BOOST_TEST(csv.find("\n1,16,0.557") != std::string::npos, csv);  // the point drawn, series 1 (2D, 3 mm)
 }
 
+// A run of record resumed by other builds names them all: the report's
+// origin says which granseg started it and which went on with it.
+BOOST_AUTO_TEST_CASE(a_run_resumed_by_other_builds_names_their_revisions) {
+  RecordedRun run;
+  run.summary = {{"git_revision", "bbb"}, {"finished_at", "2026-12-30T00:00:00Z"}};
+  run.record = nlohmann::json::object();
+  BOOST_TEST(revision_text(run.origin()) == "granseg bbb");  // never resumed
+  run.summary["started_by"] = "bbb";
+  run.summary["resumes"] = nlohmann::json::array({{{"git_revision", "bbb"}, {"flow_step", 100}}});
+  BOOST_TEST(revision_text(run.origin()) == "granseg bbb");  // resumed by the build that started it
+  run.summary["started_by"] = nullptr;  // its checkpoints were written before the start was kept
+  run.summary["resumes"].push_back({{"git_revision", "ccc"}, {"flow_step", 200}});
+  run.summary["git_revision"] = "ccc";
+  BOOST_TEST(run.origin()["revisions"] == nlohmann::json::array({"?", "bbb", "ccc"}));
+  BOOST_TEST(revision_text(run.origin()) == "granseg ccc (started by ?, resumed by bbb, ccc)");
+}
+
 BOOST_AUTO_TEST_CASE(the_axial_length_claims_pair_runs_that_differ_only_in_the_axial_length) {
   // tumbler3d_axial_length_rt: |difference| within 0.02 plus twice the combined standard error
   // (0.002 / sqrt 4 for each run: 2 hypot(0.001, 0.001) = 0.00283).

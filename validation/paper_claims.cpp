@@ -860,8 +860,8 @@ std::string record_findings(Kind a, Kind b, const std::string& sweep_file) {
                               : tr.value("converged", false) ? std::string("converged")
                                                              : std::string("drawn open: not converged");
     const std::string what = a == Kind::nath3d ? "" : run.scene("scene", "dimension") == 2 ? "2D, " : "3D, ";
-    md += fmt::format("- `{}`: {}d_t/d = {:g}, {}; granseg {}, finished {}\n", run.name, what, ratio, state,
-                      o["git_revision"].get<std::string>(), o["finished_at"].get<std::string>());
+    md += fmt::format("- `{}`: {}d_t/d = {:g}, {}; {}, finished {}\n", run.name, what, ratio, state,
+                      revision_text(o), o["finished_at"].get<std::string>());
     ++n;
   }
   if (n == 0) md += "- none: the figure shows the paper's values only (file runs with `granseg record`).\n";

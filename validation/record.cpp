@@ -40,11 +40,32 @@ nlohmann::json RecordedRun::tracer() const {
 }
 
 nlohmann::json RecordedRun::origin() const {
+  // The revisions of a run resumed by other builds: the one that started it
+  // ("?" when its checkpoints predate the record), each resume's.
+  nlohmann::json revisions = nlohmann::json::array();
+  if (const auto r = summary.find("resumes"); r != summary.end() && r->is_array() && !r->empty()) {
+    const auto s = summary.find("started_by");
+    revisions.push_back(s != summary.end() && s->is_string() ? s->get<std::string>() : std::string("?"));
+    for (const auto& resume : *r) revisions.push_back(resume.value("git_revision", std::string("?")));
+  }
   return {{"name", name},
           {"git_revision", summary.value("git_revision", std::string("?"))},
+          {"revisions", revisions},
           {"finished_at", summary.value("finished_at", std::string("?"))},
           {"filed_at", record.value("filed_at", std::string("?"))},
           {"dir", dir}};
+}
+
+std::string revision_text(const nlohmann::json& origin) {
+  std::string text = "granseg " + origin.value("git_revision", std::string("?"));
+  const auto r = origin.find("revisions");
+  if (r == origin.end() || !r->is_array() || r->empty()) return text;
+  bool others = false;
+  for (const auto& rev : *r) others = others || rev != origin.value("git_revision", std::string("?"));
+  if (!others) return text;
+  text += " (started by " + r->front().get<std::string>() + ", resumed by ";
+  for (std::size_t k = 1; k < r->size(); ++k) text += (k > 1 ? ", " : "") + (*r)[k].get<std::string>();
+  return text + ")";
 }
 
 std::vector<RecordedRun> load_record(const std::string& dir) {

@@ -21,9 +21,15 @@ struct RecordedRun {
   // The first tracer's entry of summary.json "tracers" (null if none).
   nlohmann::json tracer() const;
   // Where the result comes from, for the report: {"name", "git_revision",
-  // "finished_at", "filed_at", "dir"}.
+  // "revisions", "finished_at", "filed_at", "dir"}; "revisions" is empty for
+  // a run never resumed, else the starting revision ("?" when unknown) and
+  // each resume's.
   nlohmann::json origin() const;
 };
+
+// "granseg 7bf878b22469", or for a run resumed by other builds "granseg
+// 7bf878b22469 (started by ?, resumed by 3a04f6b4e2b1, 7bf878b22469)".
+std::string revision_text(const nlohmann::json& origin);
 
 // Every filed run under `dir`, in name order. A missing folder is an empty
 // record. Hidden folders and NAME.partial (a filing in progress) are skipped;

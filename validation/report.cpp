@@ -82,8 +82,8 @@ std::string origin_text(const TierResult& r, const ClaimResult& c) {
     for (const auto& o : c.details["of_record"]) {
       const std::string name = o.value("name", std::string("?"));
       if (!seen.insert(name).second) continue;
-      parts.push_back(fmt::format("{} (granseg {}, finished {})", name, o.value("git_revision", std::string("?")),
-                                  o.value("finished_at", std::string("?"))));
+      parts.push_back(
+          fmt::format("{} ({}, finished {})", name, revision_text(o), o.value("finished_at", std::string("?"))));
     }
   if (parts.empty()) return "of record: none in " + c.details["record"].get<std::string>();
   std::string out = "of record: ";
