@@ -226,10 +226,11 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_continues_bitwise_on_two_threads, 
 // system continues with the same contacts: the list is rebuilt at once, and
 // the run then differs from the uninterrupted one at round-off only (the
 // builds and reorders move, and with them the order of the force sums).
-BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_with_another_skin_continues_to_round_off, T, Dims) {
-  constexpr int D = T::value;
+template <int D>
+void restored_with_another_skin_continues_to_round_off_on(int threads) {
   const int steps = 3000;
   auto straight = periodic_gas<D>(7);
+  straight.threads = threads;
   for (int k = 0; k < steps / 2; ++k) straight.step();
   ArchiveWriter ar;
   straight.save(ar);
@@ -237,6 +238,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_with_another_skin_continues_to_rou
   System<D> resumed;
   ArchiveReader in(saved);
   resumed.restore(in);
+  resumed.threads = threads;
   const double skin = straight.pairs.skin;
   const std::size_t builds = resumed.rebuilds();
   resumed.change_skin(3 * skin);
@@ -256,14 +258,22 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_with_another_skin_continues_to_rou
     worst = std::max(worst, (straight.unwrapped(i) - resumed.unwrapped(j)).norm());
     moved = std::max(moved, straight.p.v[i].norm() * straight.dt * steps / 2);
   }
-  BOOST_TEST_MESSAGE("D=" << D << ": largest difference " << worst / d << " d after " << steps / 2
-                          << " steps with a 3x skin; fastest bead would move " << moved / d << " d");
+  BOOST_TEST_MESSAGE("D=" << D << ", " << threads << " thread(s): largest difference " << worst / d << " d after "
+                          << steps / 2 << " steps with a 3x skin; fastest bead would move " << moved / d << " d");
   BOOST_TEST(worst < 1e-9 * d);
   BOOST_TEST(moved > 0.01 * d);  // the comparison is not of beads at rest
   std::size_t contacts_a = 0, contacts_b = 0;
   for (const auto& st : straight.pairs.small.state) contacts_a += st.overlap > 0;
   for (const auto& st : resumed.pairs.small.state) contacts_b += st.overlap > 0;
   BOOST_TEST(contacts_a == contacts_b);
+}
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_with_another_skin_continues_to_round_off, T, Dims) {
+  restored_with_another_skin_continues_to_round_off_on<T::value>(1);
+}
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(restored_system_with_another_skin_continues_to_round_off_on_two_threads, T, Dims) {
+  restored_with_another_skin_continues_to_round_off_on<T::value>(2);
 }
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(bad_archives_are_refused, T, Dims) {
