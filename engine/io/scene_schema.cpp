@@ -134,7 +134,8 @@ std::vector<SchemaKey> make_schema() {
               "below 10 steps per contact, velocity Verlet's error on the restitution coefficient exceeds "
               "~1% and the scheme nears its stability limit"),
       real("integration.skin", [](auto& s) -> auto& { return s.integration.skin; }, left_open(0, 2),
-           "Verlet-list skin, in d"),
+           "Verlet-list skin, in d; may change on --resume (the list is rebuilt with it; the run then differs at "
+           "round-off)"),
 
       real("material.density", [](auto& s) -> auto& { return s.material.density; }, open(0, inf),
            "bead material density [kg/m^3]"),
