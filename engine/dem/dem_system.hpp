@@ -48,6 +48,7 @@
 #include "core/box.hpp"
 #include "core/particles.hpp"
 #include "dem/energy.hpp"
+#include "dem/health_limits.hpp"
 #include "dem/step_phases.hpp"
 #include "dem/wall_motion.hpp"
 #include "neighbours/pair_list.hpp"
@@ -267,10 +268,8 @@ class DemSystem {
   }
 
   // The health check's limit on a contact's overlap, as a fraction of the
-  // smaller radius (run.max_overlap). Sound runs measured 0.13 % (thin 3D
-  // incline) to 3 % (2D tumbler at d_t/d = 8); a quarter means the contacts
-  // are too soft for their load, or the run has gone unstable.
-  double max_overlap = 0.25;
+  // smaller radius (run.max_overlap; dem/health_limits.hpp says why a quarter).
+  double max_overlap = default_max_overlap;
 
   struct Health {
     std::string problem;           // empty when healthy

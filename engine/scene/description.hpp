@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "dem/health_limits.hpp"
+
 namespace granseg {
 
 enum class SceneType { incline, binary_collision, tumbler };
@@ -130,11 +132,9 @@ struct RunParams {
   // sample after every this many simulated seconds of flow [s]; 0 = none.
   double checkpoint_interval = 0.1;
   int threads = 1;               // threads of the DEM step (results depend on it at round-off)
-  // The health check stops the run above this overlap over the smaller radius:
-  // far beyond the ~1 % of a sound run, so it catches runs gone unstable and
-  // contacts too soft for their load (a deep 2D bed of small disks at the
-  // paper's t_c).
-  double max_overlap = 0.25;
+  // The health check stops the run above this overlap over the smaller radius
+  // (dem/health_limits.hpp).
+  double max_overlap = default_max_overlap;
 };
 
 struct InitialParams {
