@@ -43,6 +43,7 @@
 #include "core/particles.hpp"
 #include "event/calendar.hpp"
 #include "event/cell_grid.hpp"
+#include "event/event_loop.hpp"
 #include "event/flight.hpp"
 #include "event/poly_roots.hpp"
 
@@ -126,7 +127,9 @@ struct DepositCounters {
 };
 
 template <int D>
-class EdmdDeposit {
+class EdmdDeposit : EventLoop<EdmdDeposit<D>> {
+  friend EventLoop<EdmdDeposit>;
+
  public:
   using Vec = typename Dim<D>::Vec;
   static constexpr int dimension = D;
@@ -155,9 +158,8 @@ class EdmdDeposit {
     mass_ = p.mass;
     image_ = p.image;
     fixed_.assign(n, 0);
-    counter_.assign(n, 0);
+    reset_events(n);
     last_collision_.assign(n, -std::numeric_limits<double>::infinity());
-    pred_.resize(n);
     double r_max = 0, top = 0;
     std::array<double, D> span_lo, span_hi;  // the beads' bounding box
     span_lo.fill(std::numeric_limits<double>::infinity());
@@ -210,7 +212,6 @@ class EdmdDeposit {
       for (int k = 0; k < D; ++k) c[k] = std::clamp(static_cast<int>((beads_[i].x[k] - lo_[k]) / w_[k]), 0, nc[k] - 1);
       lists_.insert(static_cast<std::int32_t>(i), c);
     }
-    calendar_.reset(n);
     for (std::uint32_t i = 0; i < n; ++i)
       if (!fixed_[i]) predict(i);
   }
@@ -221,10 +222,7 @@ class EdmdDeposit {
   bool is_static(std::size_t i) const { return fixed_[i]; }
   std::size_t static_count() const { return std::count(fixed_.begin(), fixed_.end(), char(1)); }
 
-  void run_until(double t_end) {
-    while (calendar_.next_time() <= t_end) step();
-    now_ = std::max(now_, t_end);
-  }
+  void run_until(double t_end) { this->run_events_until(t_end); }
   // One event (collision, crossing, freeze or stale prediction); false when none is left.
   bool step_event() {
     if (calendar_.next_time() == EventCalendar::never) return false;
@@ -293,14 +291,12 @@ class EdmdDeposit {
     Vec x, v;
     double t, r;
   };
-  struct Prediction {
-    double collision = EventCalendar::never;
-    double crossing = EventCalendar::never;  // next cell crossing, or the floor (axis < 0)
-    std::uint32_t partner = 0;
-    std::uint32_t partner_counter = 0;
-    int axis = 0;
-    int dir = 0;
-  };
+  // The event loop's (event/event_loop.hpp); a crossing with axis -1 is
+  // the bead's landing on the floor.
+  using Loop = EventLoop<EdmdDeposit>;
+  using typename Loop::Prediction;
+  using Loop::now_, Loop::counter_, Loop::pred_, Loop::calendar_;
+  using Loop::reset_events, Loop::schedule, Loop::predict, Loop::step, Loop::earliest_in_hand, Loop::keep_earliest;
   using Cell = std::array<int, D>;
 
   Box<D> box_;
@@ -309,15 +305,11 @@ class EdmdDeposit {
   std::array<bool, D> periodic_{};  // box_.periodic
   bool bounded_across_ = false;     // some horizontal axis is not periodic
   Vec g_;
-  double now_ = 0;
   std::vector<Bead> beads_;
   std::vector<double> mass_;
   std::vector<std::array<int, D>> image_;
   std::vector<char> fixed_;
-  std::vector<std::uint32_t> counter_;
   std::vector<double> last_collision_;
-  std::vector<Prediction> pred_;
-  EventCalendar calendar_;
   DepositCounters counters_;
   // The cell grid: periodic across, or bounded with open edge layers (each
   // holds everything beyond it); along z bounded by the floor below (or open)
@@ -377,33 +369,26 @@ class EdmdDeposit {
   // given cells, improving on pred_[i].collision.
   void search(std::uint32_t i, int fixed, int layer) {
     const Bead& bi = beads_[i];
-    Prediction& P = pred_[i];
-    double best = P.collision - now_;
+    EarliestContact earliest = earliest_in_hand(i);
     // It freezes on the floor then: nothing later counts.
     const double t_floor = floor_ ? floor_time(bi) : EventCalendar::never;
     const Vec a = -0.5 * g_;
-    std::uint32_t partner = 0;
-    bool found = false;
     for_cells(lists_.cell(i), fixed, layer, [&](std::int32_t j, const Vec& shift) {
       if (static_cast<std::uint32_t>(j) == i) return;
       const Bead& bj = beads_[j];
       double s;
       if (fixed_[j]) {
         s = flight::static_contact_time(Vec(bj.x + shift - bi.x), Vec(-bi.v), a, bi.r + bj.r,
-                                        std::min(best, t_floor));
+                                        std::min(earliest.best, t_floor));
       } else {
         const double dt = now_ - bj.t;
         const Vec r = bj.x + bj.v * dt + 0.5 * dt * dt * g_ + shift - bi.x;
         const Vec u = bj.v + dt * g_ - bi.v;
         s = flight::contact_time(r, u, bi.r + bj.r);
       }
-      if (s < best) best = s, partner = static_cast<std::uint32_t>(j), found = true;
+      earliest.offer(s, j);
     });
-    if (found) {
-      P.collision = now_ + best;
-      P.partner = partner;
-      P.partner_counter = counter_[partner];
-    }
+    keep_earliest(i, earliest);
   }
 
   void predict_crossing(std::uint32_t i) {
@@ -429,10 +414,9 @@ class EdmdDeposit {
       } else {
         // A non-periodic axis's edge layers are open: no crossing out of them.
         const bool wraps = periodic_[k];
-        up = b.v[k] > 0 && (wraps || ci[k] + 1 < lists_.count(k)) ? std::max(0.0, (hi - b.x[k]) / b.v[k])
-                                                                 : EventCalendar::never;
-        down = b.v[k] < 0 && (wraps || ci[k] > 0) ? std::max(0.0, (lo - b.x[k]) / b.v[k])
-                                                          : EventCalendar::never;
+        up = wraps || ci[k] + 1 < lists_.count(k) ? flight::straight_exit_time(b.x[k], b.v[k], hi, 1)
+                                                  : EventCalendar::never;
+        down = wraps || ci[k] > 0 ? flight::straight_exit_time(b.x[k], b.v[k], lo, -1) : EventCalendar::never;
       }
       if (up < best) best = up, P.axis = k, P.dir = 1;
       if (down < best) best = down, P.axis = down_axis, P.dir = -1;
@@ -440,32 +424,8 @@ class EdmdDeposit {
     P.crossing = now_ + best;
   }
 
-  void schedule(std::uint32_t i) { calendar_.schedule(i, std::min(pred_[i].collision, pred_[i].crossing)); }
-
-  void predict(std::uint32_t i) {
-    pred_[i].collision = EventCalendar::never;
-    search(i, -1, 0);
-    predict_crossing(i);
-    schedule(i);
-  }
-
-  void step() {
-    const std::uint32_t i = calendar_.next();
-    now_ = calendar_.next_time();
-    const Prediction& P = pred_[i];
-    if (P.crossing <= P.collision) {
-      if (P.axis < 0) freeze(i);
-      else cross(i);
-    } else if (counter_[P.partner] != P.partner_counter) {
-      ++counters_.stale;
-      advance(i);
-      predict(i);
-    } else {
-      collide(i, P.partner);
-    }
-  }
-
   void cross(std::uint32_t i) {
+    if (pred_[i].axis < 0) return freeze(i);
     advance(i);
     Prediction& P = pred_[i];
     const int k = P.axis, dir = P.dir;
@@ -476,11 +436,7 @@ class EdmdDeposit {
     }
     lists_.set_axis(static_cast<std::int32_t>(i), k, c);
     ++counters_.cell_crossings;
-    if (P.collision < EventCalendar::never && counter_[P.partner] == P.partner_counter) search(i, k, dir);
-    else {
-      P.collision = EventCalendar::never;
-      search(i, -1, 0);
-    }
+    this->search_after_crossing(i, k, dir);
     predict_crossing(i);
     schedule(i);
   }
@@ -500,18 +456,13 @@ class EdmdDeposit {
     for_cells(lists_.cell(i), -1, 0, [&](std::int32_t j, const Vec& shift) {
       if (fixed_[j]) return;
       const Bead& bj = beads_[j];
-      Prediction& Q = pred_[j];
+      const auto k = static_cast<std::uint32_t>(j);
+      EarliestContact earliest = earliest_in_hand(k);
       const double dt = now_ - bj.t;
       const Vec xj = bj.x + bj.v * dt + 0.5 * dt * dt * g_;
       const Vec vj = bj.v + dt * g_;
-      const double s = flight::static_contact_time(Vec(b.x - shift - xj), Vec(-vj), a, b.r + bj.r,
-                                                   Q.collision - now_);
-      if (s < Q.collision - now_) {
-        Q.collision = now_ + s;
-        Q.partner = i;
-        Q.partner_counter = counter_[i];
-        schedule(static_cast<std::uint32_t>(j));
-      }
+      earliest.offer(flight::static_contact_time(Vec(b.x - shift - xj), Vec(-vj), a, b.r + bj.r, earliest.best), i);
+      if (earliest.found) keep_earliest(k, earliest), schedule(k);
     });
   }
 

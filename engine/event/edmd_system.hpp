@@ -133,6 +133,7 @@
 #include "core/particles.hpp"
 #include "event/calendar.hpp"
 #include "event/cell_grid.hpp"
+#include "event/event_loop.hpp"
 #include "event/flight.hpp"
 
 namespace granseg {
@@ -162,7 +163,8 @@ struct EdmdCounters {
 };
 
 template <int D, bool Gravity = false, bool Spin = false, bool Walls = false, bool LargeBeads = false>
-class EdmdSystem {
+class EdmdSystem : EventLoop<EdmdSystem<D, Gravity, Spin, Walls, LargeBeads>> {
+  friend EventLoop<EdmdSystem>;
   static_assert(!LargeBeads || (!Gravity && !Walls), "EdmdSystem: LargeBeads is done for periodic boxes without gravity");
 
  public:
@@ -223,9 +225,8 @@ class EdmdSystem {
       w_ = p.w;
       inv_inertia_ = p.inv_inertia;
     }
-    counter_.assign(n, 0);
+    reset_events(n);
     last_collision_.assign(n, -std::numeric_limits<double>::infinity());
-    pred_.resize(n);
     double r_max = 0;
     for (std::size_t i = 0; i < n; ++i) {
       Bead& b = beads_[i];
@@ -253,7 +254,6 @@ class EdmdSystem {
         throw std::invalid_argument("EdmdSystem: the box must span at least 3 largest diameters");
       for (std::size_t i = 0; i < n; ++i) grid_.insert(static_cast<std::int32_t>(i), beads_[i].x);
     }
-    calendar_.reset(n);
     for (std::uint32_t i = 0; i < n; ++i) predict(i);
   }
 
@@ -269,10 +269,7 @@ class EdmdSystem {
   std::size_t large_count() const { return large_.size(); }
 
   // Processes every event due up to t_end; the system is then at t_end.
-  void run_until(double t_end) {
-    while (calendar_.next_time() <= t_end) step();
-    now_ = std::max(now_, t_end);
-  }
+  void run_until(double t_end) { this->run_events_until(t_end); }
   // Processes events until n more bead-bead collisions have happened, or
   // until none is coming: no event left, or 1000 events per bead in a row
   // without one (a lone bead between walls, beads whose paths never meet; a
@@ -377,29 +374,23 @@ class EdmdSystem {
     double r;     // radius
   };
   static constexpr int vz = Dim<D>::vertical;
-  struct Prediction {
-    double collision = EventCalendar::never;  // time of the next contact found
-    double crossing = EventCalendar::never;   // time of the next cell crossing, or (axis < 0) wall collision
-    std::uint32_t partner = 0;
-    std::uint32_t partner_counter = 0;  // partner's collision count when predicted
-    int axis = 0;                       // crossing: which axis (-1: a wall), which way (wall: -1 bottom, +1 top)
-    int dir = 0;
-  };
+  // The event loop's (event/event_loop.hpp); a crossing with axis -1 is a
+  // wall collision, dir -1 the bottom wall, +1 the top.
+  using Loop = EventLoop<EdmdSystem>;
+  using typename Loop::Prediction;
+  using Loop::now_, Loop::counter_, Loop::pred_, Loop::calendar_;
+  using Loop::reset_events, Loop::schedule, Loop::step, Loop::contact_holds, Loop::earliest_in_hand, Loop::keep_earliest;
 
   Box<D> box_;
   EdmdSettings settings_;
   Vec g_;
-  double now_ = 0;
   std::vector<Bead> beads_;
   std::vector<double> inv_mass_, mass_;
   std::vector<AngVec> w_;            // Spin only (empty otherwise): angular velocities
   std::vector<double> inv_inertia_;  // Spin only
   std::vector<std::array<int, D>> image_;
-  std::vector<std::uint32_t> counter_;
   std::vector<double> last_collision_;
-  std::vector<Prediction> pred_;
   CellGrid<D> grid_;
-  EventCalendar calendar_;
   EdmdCounters counters_;
   // LargeBeads only (empty otherwise).
   struct Block {                      // B(L): cells lo[k] .. lo[k] + count[k] - 1, unwrapped (may leave 0..cells-1)
@@ -447,8 +438,8 @@ class EdmdSystem {
   // its cell, improving on pred_[i].collision.
   void search_large_partners(std::uint32_t i) {
     const Bead& bi = beads_[i];
-    Prediction& P = pred_[i];
     const auto& c = grid_.cell(i);
+    EarliestContact earliest = earliest_in_hand(i);
     for (std::size_t s = 0; s < large_.size(); ++s) {
       const Block& B = block_[s];
       Vec shift = Vec::Zero();  // L's image offset relative to i
@@ -468,9 +459,9 @@ class EdmdSystem {
       const std::uint32_t L = large_[s];
       const Bead& bl = beads_[L];
       const Vec r = bl.x + bl.v * (now_ - bl.t) + shift - bi.x;
-      const double t = flight::contact_time(r, Vec(bl.v - bi.v), bi.r + bl.r);
-      if (t < P.collision - now_) P.collision = now_ + t, P.partner = L, P.partner_counter = counter_[L];
+      earliest.offer(flight::contact_time(r, Vec(bl.v - bi.v), bi.r + bl.r), L);
     }
+    keep_earliest(i, earliest);
   }
 
   // Large bead i (advanced to the present): wraps it into the box, lays out
@@ -483,9 +474,7 @@ class EdmdSystem {
       const double s = std::floor((bi.x[k] - box_.lo[k]) / Lk);
       if (s != 0) bi.x[k] -= s * Lk, image_[i][k] += static_cast<int>(s);
     }
-    Prediction& P = pred_[i];
-    double best = P.collision - now_;
-    std::uint32_t partner = P.partner;
+    EarliestContact earliest = earliest_in_hand(i);
     const double rho = (bi.r + r_small_max_ + margin_) * (1 + 1e-9);
     Block& B = block_[large_slot_[i]];
     for (int k = 0; k < D; ++k) {
@@ -509,8 +498,7 @@ class EdmdSystem {
       grid_.for_cell(n, [&](std::int32_t j) {
         const Bead& bj = beads_[j];
         const Vec r = bj.x + bj.v * (now_ - bj.t) + shift - bi.x;
-        const double t = flight::contact_time(r, Vec(bj.v - bi.v), bi.r + bj.r);
-        if (t < best) best = t, partner = static_cast<std::uint32_t>(j);
+        earliest.offer(flight::contact_time(r, Vec(bj.v - bi.v), bi.r + bj.r), j);
       });
       int k = 0;
       while (k < D && o[k] == B.count[k] - 1) o[k] = 0, ++k;
@@ -522,14 +510,10 @@ class EdmdSystem {
       const Bead& bj = beads_[j];
       Vec r = bj.x + bj.v * (now_ - bj.t) - bi.x;
       r += box_.minimum_image_shift(r);
-      const double t = flight::contact_time(r, Vec(bj.v - bi.v), bi.r + bj.r);
-      if (t < best) best = t, partner = j;
+      earliest.offer(flight::contact_time(r, Vec(bj.v - bi.v), bi.r + bj.r), j);
     }
-    if (best < P.collision - now_) {
-      P.collision = now_ + best;
-      P.partner = partner;
-      P.partner_counter = counter_[partner];
-    }
+    keep_earliest(i, earliest);
+    Prediction& P = pred_[i];
     const double speed = bi.v.norm();
     P.crossing = speed > 0 ? now_ + margin_ / speed : EventCalendar::never;
     P.axis = 0, P.dir = 0;
@@ -557,24 +541,16 @@ class EdmdSystem {
   // which never collides, so it needs no test of its own.
   void search(std::uint32_t i, int fixed, int layer) {
     const Bead& bi = beads_[i];
-    Prediction& P = pred_[i];
-    double best = P.collision - now_;
-    std::uint32_t partner = 0;
-    bool found = false;
+    EarliestContact earliest = earliest_in_hand(i);
     grid_.template for_cells<Walls>(grid_.cell(i), fixed, layer, [&](std::int32_t j, const Vec& shift) {
       const Bead& bj = beads_[j];
       const double dt = now_ - bj.t;
       Vec r = bj.x + bj.v * dt + shift - bi.x;
       Vec u = bj.v - bi.v;
       if constexpr (Gravity) r += 0.5 * dt * dt * g_, u += dt * g_;
-      const double s = flight::contact_time(r, u, bi.r + bj.r);
-      if (s < best) best = s, partner = static_cast<std::uint32_t>(j), found = true;
+      earliest.offer(flight::contact_time(r, u, bi.r + bj.r), j);
     });
-    if (found) {
-      P.collision = now_ + best;
-      P.partner = partner;
-      P.partner_counter = counter_[partner];
-    }
+    keep_earliest(i, earliest);
   }
 
   // Next cell crossing of bead i (at the present).
@@ -594,34 +570,25 @@ class EdmdSystem {
           continue;
         }
       const double lo = grid_.lower_face(i, k), hi = lo + grid_.width(k);
-      double up, down;
-      if (Gravity && g_[k] != 0) {
-        up = flight::first_exit_time(0.5 * g_[k], b.v[k], b.x[k] - hi);
-        down = flight::first_exit_time(-0.5 * g_[k], -b.v[k], lo - b.x[k]);
-      } else {
-        up = b.v[k] > 0 ? std::max(0.0, (hi - b.x[k]) / b.v[k]) : EventCalendar::never;
-        down = b.v[k] < 0 ? std::max(0.0, (lo - b.x[k]) / b.v[k]) : EventCalendar::never;
-      }
+      const double up = exit_time(b, k, hi, 1), down = exit_time(b, k, lo, -1);
       if (up < best) best = up, P.axis = k, P.dir = 1;
       if (down < best) best = down, P.axis = k, P.dir = -1;
     }
     P.crossing = now_ + best;
   }
 
-  // Walls: time until bead b (at the present) reaches `face` along axis k
-  // moving up (dir 1) or down (dir -1), as the crossings above.
+  // Time until bead b (at the present) reaches `face` along axis k moving
+  // up (dir 1) or down (dir -1): a cell face, or with Walls a wall.
   double exit_time(const Bead& b, int k, double face, int dir) const {
     if (Gravity && g_[k] != 0) {
       return dir > 0 ? flight::first_exit_time(0.5 * g_[k], b.v[k], b.x[k] - face)
                      : flight::first_exit_time(-0.5 * g_[k], -b.v[k], face - b.x[k]);
     }
-    if (dir > 0) return b.v[k] > 0 ? std::max(0.0, (face - b.x[k]) / b.v[k]) : EventCalendar::never;
-    return b.v[k] < 0 ? std::max(0.0, (face - b.x[k]) / b.v[k]) : EventCalendar::never;
+    return flight::straight_exit_time(b.x[k], b.v[k], face, dir);
   }
 
-  void schedule(std::uint32_t i) { calendar_.schedule(i, std::min(pred_[i].collision, pred_[i].crossing)); }
-
-  // Everything afresh for bead i, already advanced to the present.
+  // Everything afresh for bead i, already advanced to the present (the
+  // event loop's predict, with the large beads' searches).
   void predict(std::uint32_t i) {
     pred_[i].collision = EventCalendar::never;
     if constexpr (LargeBeads)
@@ -636,21 +603,6 @@ class EdmdSystem {
     schedule(i);
   }
 
-  void step() {
-    const std::uint32_t i = calendar_.next();
-    now_ = calendar_.next_time();
-    const Prediction& P = pred_[i];
-    if (P.crossing <= P.collision) {
-      cross(i);
-    } else if (counter_[P.partner] != P.partner_counter) {
-      ++counters_.stale;
-      advance(i);
-      predict(i);
-    } else {
-      collide(i, P.partner);
-    }
-  }
-
   void cross(std::uint32_t i) {
     if constexpr (Walls)
       if (pred_[i].axis < 0) return hit_wall(i);
@@ -658,8 +610,7 @@ class EdmdSystem {
       if (is_large(i)) {  // horizon: it has flown a margin since its last search
         advance(i);
         Prediction& P = pred_[i];
-        if (!(P.collision < EventCalendar::never && counter_[P.partner] == P.partner_counter))
-          P.collision = EventCalendar::never;
+        if (!contact_holds(P)) P.collision = EventCalendar::never;
         ++counters_.horizon_searches;
         search_large(i);
         schedule(i);
@@ -673,14 +624,7 @@ class EdmdSystem {
       image_[i][k] += wrapped;
     }
     ++counters_.cell_crossings;
-    // The contact in hand is still exact if its partner kept its course; the
-    // cells left behind are farther than a diameter, so only the new layer
-    // can hold an earlier one.
-    if (P.collision < EventCalendar::never && counter_[P.partner] == P.partner_counter) search(i, k, dir);
-    else {
-      P.collision = EventCalendar::never;
-      search(i, -1, 0);
-    }
+    this->search_after_crossing(i, k, dir);
     if constexpr (LargeBeads) search_large_partners(i);
     predict_crossing(i);
     schedule(i);

@@ -13,6 +13,14 @@ namespace granseg::flight {
 
 inline constexpr double never = std::numeric_limits<double>::infinity();
 
+// Time s >= 0 until a bead at x flying straight at v reaches the face at
+// `face` moving up (dir 1) or down (dir -1); never when it moves the other
+// way. A bead a hair beyond the face (round-off) is on it: s = 0.
+inline double straight_exit_time(double x, double v, double face, int dir) {
+  if (dir > 0) return v > 0 ? std::max(0.0, (face - x) / v) : never;
+  return v < 0 ? std::max(0.0, (face - x) / v) : never;
+}
+
 // Earliest s > 0 with a s^2 + b s + c = 0 for a surface the bead is inside of
 // (c <= 0 means the bead is on the inner side; c = x - face for the upper
 // face, face - x for the lower one, so c <= 0 up to round-off).

@@ -58,6 +58,7 @@
 #include "core/dim.hpp"
 #include "event/calendar.hpp"
 #include "event/cell_grid.hpp"
+#include "event/event_loop.hpp"
 #include "event/flight.hpp"
 
 namespace granseg {
@@ -102,7 +103,9 @@ struct LsCounters {
 };
 
 template <int D>
-class LsPacking {
+class LsPacking : EventLoop<LsPacking<D>> {
+  friend EventLoop<LsPacking>;
+
  public:
   using Vec = typename Dim<D>::Vec;
 
@@ -126,8 +129,7 @@ class LsPacking {
           "pressure_window > 0, collision_limit > 0, scale0 >= 0");
     beads_.resize(n);
     inv_mass_.resize(n);
-    counter_.assign(n, 0);
-    pred_.resize(n);
+    reset_events(n);
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> gauss;
     Vec momentum = Vec::Zero();
@@ -157,7 +159,6 @@ class LsPacking {
       if (!(s_target > scale0)) throw std::invalid_argument("LsPacking: the beads already fill the target fraction");
       stop_time_ = (s_target - scale0) / rate_;
     }
-    calendar_.reset(n);
     lay_out_cells();
     if (scale0 > 0 && min_relative_gap() < -1e-12)
       throw std::invalid_argument("LsPacking: the beads overlap at the start");
@@ -258,29 +259,21 @@ class LsPacking {
     double t;  // time of this bead's last update
     double d;  // relative diameter: the diameter is d s(t)
   };
-  struct Prediction {
-    double collision = EventCalendar::never;
-    double crossing = EventCalendar::never;
-    std::uint32_t partner = 0;
-    std::uint32_t partner_counter = 0;
-    int axis = 0;
-    int dir = 0;
-  };
+  using Loop = EventLoop<LsPacking>;  // event/event_loop.hpp
+  using typename Loop::Prediction;
+  using Loop::now_, Loop::counter_, Loop::pred_, Loop::calendar_;
+  using Loop::reset_events, Loop::schedule, Loop::predict, Loop::step, Loop::earliest_in_hand, Loop::keep_earliest;
 
   Box<D> box_;
   LsSettings settings_;
   double scale0_, rate_;
-  double now_ = 0;
   double volume_ = 1, solid_at_unit_scale_ = 0, d_max_ = 0;
   double stop_time_ = EventCalendar::never;
   double cells_valid_until_ = 0;
   int max_cells_per_axis_ = 3;
   std::vector<Bead> beads_;
   std::vector<double> inv_mass_;
-  std::vector<std::uint32_t> counter_;
-  std::vector<Prediction> pred_;
   CellGrid<D> grid_;
-  EventCalendar calendar_;
   LsCounters counters_;
   // The open pressure window: when it opened, and the totals then.
   double window_time_ = 0, window_virial_ = 0, window_kT_ = 1;
@@ -372,24 +365,16 @@ class LsPacking {
 
   void search(std::uint32_t i, int fixed, int layer) {
     const Bead& bi = beads_[i];
-    Prediction& P = pred_[i];
     const double s = scale();
-    double best = P.collision - now_;
-    std::uint32_t partner = 0;
-    bool found = false;
+    EarliestContact earliest = earliest_in_hand(i);
     grid_.for_cells(grid_.cell(i), fixed, layer, [&](std::int32_t j, const Vec& shift) {
       if (static_cast<std::uint32_t>(j) == i) return;  // growing, a bead would "touch" itself
       const Bead& bj = beads_[j];
       const Vec r = bj.x + bj.v * (now_ - bj.t) + shift - bi.x;
       const double half_sum = 0.5 * (bi.d + bj.d);
-      const double t = flight::growing_contact_time(r, Vec(bj.v - bi.v), s * half_sum, rate_ * half_sum);
-      if (t < best) best = t, partner = static_cast<std::uint32_t>(j), found = true;
+      earliest.offer(flight::growing_contact_time(r, Vec(bj.v - bi.v), s * half_sum, rate_ * half_sum), j);
     });
-    if (found) {
-      P.collision = now_ + best;
-      P.partner = partner;
-      P.partner_counter = counter_[partner];
-    }
+    keep_earliest(i, earliest);
   }
 
   void predict_crossing(std::uint32_t i) {
@@ -398,36 +383,12 @@ class LsPacking {
     double best = EventCalendar::never;
     for (int k = 0; k < D; ++k) {
       const double lo = grid_.lower_face(i, k), hi = lo + grid_.width(k);
-      const double up = b.v[k] > 0 ? std::max(0.0, (hi - b.x[k]) / b.v[k]) : EventCalendar::never;
-      const double down = b.v[k] < 0 ? std::max(0.0, (lo - b.x[k]) / b.v[k]) : EventCalendar::never;
+      const double up = flight::straight_exit_time(b.x[k], b.v[k], hi, 1);
+      const double down = flight::straight_exit_time(b.x[k], b.v[k], lo, -1);
       if (up < best) best = up, P.axis = k, P.dir = 1;
       if (down < best) best = down, P.axis = k, P.dir = -1;
     }
     P.crossing = now_ + best;
-  }
-
-  void schedule(std::uint32_t i) { calendar_.schedule(i, std::min(pred_[i].collision, pred_[i].crossing)); }
-
-  void predict(std::uint32_t i) {
-    pred_[i].collision = EventCalendar::never;
-    search(i, -1, 0);
-    predict_crossing(i);
-    schedule(i);
-  }
-
-  void step() {
-    const std::uint32_t i = calendar_.next();
-    now_ = calendar_.next_time();
-    const Prediction& P = pred_[i];
-    if (P.crossing <= P.collision) {
-      cross(i);
-    } else if (counter_[P.partner] != P.partner_counter) {
-      ++counters_.stale;
-      advance(i);
-      predict(i);
-    } else {
-      collide(i, P.partner);
-    }
   }
 
   void cross(std::uint32_t i) {
@@ -437,13 +398,7 @@ class LsPacking {
     if (const int wrapped = grid_.move(static_cast<std::int32_t>(i), k, P.dir))
       beads_[i].x[k] -= wrapped * box_.length(k);
     ++counters_.cell_crossings;
-    // As in EdmdSystem: the contact in hand stays exact if its partner kept
-    // its course; only the newly adjacent layer can hold an earlier one.
-    if (P.collision < EventCalendar::never && counter_[P.partner] == P.partner_counter) search(i, k, P.dir);
-    else {
-      P.collision = EventCalendar::never;
-      search(i, -1, 0);
-    }
+    this->search_after_crossing(i, k, P.dir);
     predict_crossing(i);
     schedule(i);
   }
