@@ -15,8 +15,9 @@
 // and is run as prepare() + begin_flow() + flow(), or restore() + flow() from
 // a flow checkpoint, or restore() + finish_preparation() + begin_flow() +
 // flow() from a settling checkpoint (settling begun by begin_settling()).
-// Flow holds at least step, tracers, tracer_ids, seen_order, walls, flowing,
-// builds0, wall_seconds, resumed_at, energy and samples.tracer_xyz.
+// Flow derives from FlowProgress (below) and holds samples.tracer_xyz; it
+// archives its fields itself, in its own order, so that the checkpoint
+// formats of the scenes stay as they were.
 #pragma once
 
 #include <algorithm>
@@ -42,6 +43,20 @@
 #include "scene/scene_common.hpp"
 
 namespace granseg {
+
+// What FlowScene keeps of the flow in progress, beside a scene's own fields
+// and samples: the base of every scene's flow state, which a checkpoint holds.
+struct FlowProgress {
+  std::uint64_t step = 0;                 // flow steps done
+  std::vector<std::uint64_t> tracers;     // tracer indices (valid for `seen_order`)
+  std::vector<std::int64_t> tracer_ids;
+  std::uint64_t seen_order = 0;           // sys.reorders when `tracers` was found
+  std::uint64_t walls = 0, flowing = 0;   // bead counts at the start of the flow
+  std::uint64_t builds0 = 0;              // list builds before the flow
+  double wall_seconds = 0.0;              // flow wall time of earlier sessions, up to their checkpoint
+  std::vector<std::uint64_t> resumed_at;  // flow steps this run was resumed at
+  EnergyAudit energy;                     // begun when the flow begins
+};
 
 template <class Scene, class Sys, class Flow>
 class FlowScene {

@@ -48,19 +48,11 @@ struct FlowSamples {
 };
 
 // The flow phase between two steps, beside the DEM state: what a checkpoint
-// holds to continue the flow exactly.
+// holds to continue the flow exactly (the energy audit begun when the slope
+// is set).
 template <int D>
-struct FlowState {
-  std::uint64_t step = 0;                  // flow steps done
-  std::vector<std::uint64_t> tracers;      // tracer indices (valid for `seen_order`)
-  std::vector<std::int64_t> tracer_ids;
-  std::uint64_t seen_order = 0;            // sys.reorders when `tracers` was found
-  std::uint64_t walls = 0, flowing = 0;    // bead counts at the start of the flow
-  double wall_cover = 0.0;                 // base cover at the start of the flow
-  std::uint64_t builds0 = 0;               // list builds before the flow
-  double wall_seconds = 0.0;               // flow wall time of earlier sessions, up to their checkpoint
-  std::vector<std::uint64_t> resumed_at;   // flow steps this run was resumed at
-  EnergyAudit energy;                      // begun when the slope is set
+struct FlowState : FlowProgress {
+  double wall_cover = 0.0;  // base cover at the start of the flow
   FlowSamples<D> samples;
 
   template <class Self, class Ar>

@@ -35,17 +35,10 @@ struct TumblerSamples {
   static void archive_fields(Self& s, Ar& ar) { ar(s.t, s.kinetic_energy, s.energy_residual, s.tracer_xyz); }
 };
 
+// The rotation between two steps, beside the DEM state (as the incline's
+// FlowState; the energy audit begun when the rotation starts).
 template <int D>
-struct TumblerFlowState {
-  std::uint64_t step = 0;
-  std::vector<std::uint64_t> tracers;
-  std::vector<std::int64_t> tracer_ids;
-  std::uint64_t seen_order = 0;
-  std::uint64_t walls = 0, flowing = 0;
-  std::uint64_t builds0 = 0;
-  double wall_seconds = 0.0;
-  std::vector<std::uint64_t> resumed_at;
-  EnergyAudit energy;
+struct TumblerFlowState : FlowProgress {
   double wall_work0 = 0.0;
   VelocityMap map;
   TumblerSamples<D> samples;
