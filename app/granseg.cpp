@@ -5,6 +5,7 @@
 //   granseg bench incline3d-thin|tumbler2d|tumbler3d|edmd-hs[-rough]|fill-incline3d|fill-tumbler2d [--out DIR] [--steps N]
 //   granseg pack --dim 2|3 --beads N [--fraction PHI | --jam] --out FILE.vtp [--data FILE.data]
 //   granseg record RUN_DIR --name NAME [--into DIR]
+//   granseg peek RUN_DIR --out DIR (the results so far of a run in progress)
 //   granseg keys
 // Exit status: 0 success, 2 bad input (the message names file, key, range;
 // also a checkpoint that cannot be resumed), 3 stopped by a testing option
@@ -169,6 +170,7 @@ struct RunOptions {
   bool resume = false;
   std::uint64_t stop_after_steps = 0;  // 0: run to the end
   bool stop_in_settling = false;       // at the first settling checkpoint
+  nlohmann::json summary_note = nlohmann::json::object();  // merged into summary.json last (peek: "interim")
 };
 
 nlohmann::json pvd_entries_json(const PvdCollection& pvd) {
@@ -177,9 +179,9 @@ nlohmann::json pvd_entries_json(const PvdCollection& pvd) {
   return list;
 }
 
-int run_command(const std::string& scene_path, const std::string& out_dir, const std::vector<std::string>& sets,
-                const RunOptions& options) {
-  const SceneDescription scene = load_scene(scene_path, sets);
+// `scene_path`: where the scene came from, for messages.
+int run_scene(const SceneDescription& scene, const std::string& scene_path, const std::string& out_dir,
+              const RunOptions& options) {
   ResultsDir dir(out_dir, options.overwrite, options.resume, [&](const std::string& final_checkpoint) {
     const CheckpointHeader done = read_checkpoint_file(final_checkpoint).header;
     check_checkpoint_scene(scene, done, scene_path);
@@ -287,9 +289,65 @@ int run_command(const std::string& scene_path, const std::string& out_dir, const
     for (const auto& t : out.tables) write_csv(dir.path(t.name + ".csv"), t.table);
   }
   summary.update(provenance(scene));
+  summary.update(options.summary_note);
   write_json(dir.path("summary.json"), summary);
   dir.commit(end_state_kept);
   std::cout << "results in " << out_dir << "\n";
+  return 0;
+}
+
+int run_command(const std::string& scene_path, const std::string& out_dir, const std::vector<std::string>& sets,
+                const RunOptions& options) {
+  return run_scene(load_scene(scene_path, sets), scene_path, out_dir, options);
+}
+
+// The results of a run in progress at its last flow checkpoint, as a run of
+// that duration would write them, into another folder: the run itself
+// (RUN.partial) is only read, and may be running. The scene is the
+// checkpoint's own; the checkpoint is resumed, in a copy, at its own end.
+int peek_command(const std::string& run_dir, const std::string& out_dir, bool overwrite) {
+  const std::string source = (fs::path(run_dir + ".partial") / "checkpoint.bin").string();
+  if (!fs::exists(source)) {
+    if (fs::exists(fs::path(run_dir) / "summary.json"))
+      throw InputError(run_dir, "", "has finished: its results are in it, there is no run in progress to peek at");
+    throw InputError(run_dir, "", "no run in progress: no " + source + " (give a run's --out folder)");
+  }
+  CheckpointFile ckpt = read_checkpoint_file(source);
+  const CheckpointHeader& h = ckpt.header;
+  if (h.stage == CheckpointStage::settling)
+    throw InputError(source, "", fmt::format("is in its settling (t = {:.6g} s of it): the flow has not begun, "
+                                             "there is nothing to analyse yet",
+                                             h.flow_time));
+  if (h.flow_step == 0)
+    throw InputError(source, "", "is at the start of the flow: there is nothing to analyse yet");
+  const std::string header = "# granseg peek: the scene of " + source + "\n";
+  SceneDescription scene = parse_scene(scene_file_text(nlohmann::json::parse(h.scene_json), header), source);
+  const double planned_duration = scene.run.duration;
+  scene.run.duration = double(h.flow_step) * scene.time_step();
+  if (scene.flow_steps() != h.flow_step)
+    throw std::runtime_error(fmt::format("granseg peek: flow step {} is no whole number of steps of {} s", h.flow_step,
+                                         scene.time_step()));
+  if (fs::exists(out_dir) || fs::exists(out_dir + ".partial")) {
+    if (!overwrite) throw InputError("--out", "", "'" + out_dir + "' exists; use --overwrite to replace it");
+    fs::remove_all(out_dir);
+    fs::remove_all(out_dir + ".partial");
+  }
+  // The run's snapshots stay with it: the copy lists none.
+  ckpt.driver["snapshots"] = nlohmann::json::array();
+  fs::create_directories(out_dir + ".partial");
+  write_checkpoint_file((fs::path(out_dir + ".partial") / "checkpoint.bin").string(), ckpt.archive, ckpt.driver);
+  RunOptions options;
+  options.resume = true;
+  options.summary_note = {{"interim",
+                           {{"of", fs::absolute(run_dir).lexically_normal().string()},
+                            {"checkpoint_time", h.flow_time},
+                            {"planned_duration", planned_duration},
+                            {"note", "results of a run in progress at its last checkpoint (granseg peek); its last "
+                                     "resume is the peek itself; not a finished run"}}}};
+  run_scene(scene, source, out_dir, options);
+  fs::remove(fs::path(out_dir) / ResultsDir::final_checkpoint_name);  // an analysis, not a run to go on with
+  std::cout << fmt::format("interim results of {} at t = {:.6g} s of {:.6g} s (flow step {} of {})\n", run_dir,
+                           h.flow_time, planned_duration, h.flow_step, h.flow_steps);
   return 0;
 }
 
@@ -545,6 +603,19 @@ int main(int argc, char** argv) {
       "finished), with the results of a run given the longer duration from the start. Exit status: 0 done; 2 "
       "bad input, or a checkpoint that cannot be resumed; 1 other failure.");
 
+  std::string peek_run;
+  bool peek_overwrite = false;
+  auto* peek = app.add_subcommand("peek", "the results so far of a run in progress, into another folder");
+  peek->add_option("run", peek_run, "the run's folder (granseg run --out DIR), whose DIR.partial holds a checkpoint")
+      ->required();
+  peek->add_option("--out", out_dir, "where the interim results go")->required();
+  peek->add_flag("--overwrite", peek_overwrite, "replace an existing --out folder");
+  peek->footer(
+      "Writes the tables and summary.json that the run would give had its duration ended at its last flow "
+      "checkpoint (an incline's tracer depths, a tumbler's passages so far), from a copy of that checkpoint: the "
+      "run is only read and may go on running. summary.json says \"interim\" (granseg record refuses it). "
+      "Exit status: 0 done; 2 no run in progress there, a run still settling, or bad input; 1 other failure.");
+
   auto* prepare = app.add_subcommand("prepare", "build a scene's initial state and write it as LAMMPS data");
   prepare->add_option("scene", scene_path, "scene file (TOML)")->required();
   prepare->add_option("--data", data_path, "LAMMPS data file to write")->required();
@@ -581,6 +652,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*run) return run_command(scene_path, out_dir, sets, run_options);
+    if (*peek) return peek_command(peek_run, out_dir, peek_overwrite);
     if (*prepare) return prepare_command(scene_path, data_path, sets);
     if (*tile) {
       LammpsData tiled;

@@ -33,7 +33,8 @@ CLI::App* add_record_command(CLI::App& app) {
   sub->footer(
       "Copies summary.json verbatim and the CSV tables (subsampled above --max-rows, with a '#' line saying so), "
       "writes scene.toml (the scene as run) and record.json (how it was filed), into INTO/NAME.partial, then "
-      "renames it INTO/NAME. Refuses an unfinished run (DIR.partial, a checkpoint, no summary.json): exit status 2.");
+      "renames it INTO/NAME. Refuses an unfinished run (DIR.partial, a checkpoint, no summary.json) and the "
+      "interim results of granseg peek: exit status 2.");
   return sub;
 }
 

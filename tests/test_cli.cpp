@@ -321,6 +321,72 @@ BOOST_AUTO_TEST_CASE(run_killed_while_settling_resumes_to_the_uninterrupted_resu
   BOOST_TEST(js["resumes"][0]["flow_step"] == 0);
 }
 
+// granseg peek: the results so far of a run in progress, from a copy of its
+// last checkpoint, are those of a run whose duration ends there; the run
+// itself is left as it was and goes on to its own results.
+BOOST_AUTO_TEST_CASE(peek_gives_the_results_so_far_and_leaves_the_run_alone) {
+  const fs::path scene = write_file("peek.toml", tiny_incline);
+  const std::string args = "run " + scene.string() + " --set run.checkpoint_interval=0.02 --out ";
+  const fs::path running = work / "running", peeked = work / "peeked", upto = work / "up_to_checkpoint";
+  const fs::path full = work / "full", partial = running.string() + ".partial";
+  for (const auto& p : {running, peeked, upto, full, partial}) fs::remove_all(p);
+
+  // Nothing to peek at: no run there, a finished run, a run still settling.
+  const auto none = granseg("peek " + running.string() + " --out " + peeked.string());
+  BOOST_TEST(none.status == 2, none.output);
+  BOOST_TEST(mentions(none.output, "no run in progress"));
+  const auto r0 = granseg(args + full.string());
+  BOOST_REQUIRE_MESSAGE(r0.status == 0, r0.output);
+  const auto finished = granseg("peek " + full.string() + " --out " + peeked.string());
+  BOOST_TEST(finished.status == 2, finished.output);
+  BOOST_TEST(mentions(finished.output, "has finished"));
+  const auto r1 = granseg(args + running.string() + " --stop-in-settling");
+  BOOST_TEST(r1.status == 3, r1.output);
+  const auto settling = granseg("peek " + running.string() + " --out " + peeked.string());
+  BOOST_TEST(settling.status == 2, settling.output);
+  BOOST_TEST(mentions(settling.output, "settling"));
+  BOOST_TEST(!fs::exists(peeked));
+
+  // "Killed" after the flow checkpoint of step 10000 (t = 0.02 s).
+  const auto r2 = granseg(args + running.string() + " --resume --stop-after-steps 11000");
+  BOOST_TEST(r2.status == 3, r2.output);
+  const std::string checkpoint = read_text(partial / "checkpoint.bin");
+  const auto r3 = granseg("peek " + running.string() + " --out " + peeked.string());
+  BOOST_REQUIRE_MESSAGE(r3.status == 0, r3.output);
+  BOOST_TEST(mentions(r3.output, "t = 0.02 s of 0.05 s"));
+  BOOST_TEST((read_text(partial / "checkpoint.bin") == checkpoint));
+  BOOST_TEST(!fs::exists(peeked.string() + ".partial"));
+  BOOST_TEST(!fs::exists(peeked / "final_checkpoint.bin"));
+
+  // The same as a run of 0.02 s, but for the note that says what it is.
+  const auto r4 = granseg(args + upto.string() + " --set run.duration=0.02");
+  BOOST_REQUIRE_MESSAGE(r4.status == 0, r4.output);
+  auto js = comparable_summary(peeked);
+  BOOST_TEST_REQUIRE(js.contains("interim"));
+  BOOST_TEST(js["interim"]["planned_duration"] == 0.05);
+  BOOST_TEST(js["interim"]["of"] == fs::absolute(running).lexically_normal().string());
+  js.erase("interim");
+  BOOST_TEST(js == comparable_summary(upto));
+  for (const char* file : {"tracers.csv", "profiles.csv", "flow.csv"})
+    BOOST_TEST((read_text(peeked / file) == read_text(upto / file)), file);
+  const auto again = granseg("peek " + running.string() + " --out " + peeked.string());
+  BOOST_TEST(again.status == 2, again.output);
+  BOOST_TEST(mentions(again.output, "--overwrite"));
+
+  // Interim results are not a run of record.
+  const auto rec = granseg("record " + peeked.string() + " --name peeked --into " + (work / "record").string());
+  BOOST_TEST(rec.status == 2, rec.output);
+  BOOST_TEST(mentions(rec.output, "interim"));
+  BOOST_TEST(!fs::exists(work / "record" / "peeked"));
+
+  // The run goes on to the results of an uninterrupted one.
+  const auto r5 = granseg(args + running.string() + " --resume");
+  BOOST_REQUIRE_MESSAGE(r5.status == 0, r5.output);
+  BOOST_TEST(comparable_summary(running) == comparable_summary(full));
+  for (const char* file : {"tracers.csv", "profiles.csv", "flow.csv"})
+    BOOST_TEST((read_text(running / file) == read_text(full / file)), file);
+}
+
 BOOST_AUTO_TEST_CASE(damaged_checkpoints_are_refused) {
   const fs::path scene = write_file("damaged.toml", tiny_incline);
   const std::string args = "run " + scene.string() + " --set run.checkpoint_interval=0.02 --out ";

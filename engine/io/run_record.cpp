@@ -51,21 +51,14 @@ bool valid_name(const std::string& name) {
   });
 }
 
-// The resolved scene (summary.json "scene": table -> key -> value) as a scene
-// file. JSON scalars and arrays of scalars are valid TOML values as
-// nlohmann writes them (shortest round-trip numbers, basic-string escapes).
+// The resolved scene (summary.json "scene") as a scene file.
 std::string scene_toml(const nlohmann::json& scene, const std::string& run_dir) {
-  std::string out = fmt::format(
+  const std::string header = fmt::format(
       "# The scene as run: the fully resolved scene of {}/summary.json (every key, with\n"
       "# the value the engine used), written back as a scene file by `granseg record`.\n"
       "# Rerun it with: granseg run scene.toml --out DIR\n",
       run_dir);
-  for (const auto& [table, keys] : scene.items()) {
-    if (!keys.is_object()) continue;
-    out += "\n[" + table + "]\n";
-    for (const auto& [key, value] : keys.items()) out += key + " = " + value.dump() + "\n";
-  }
-  return out;
+  return scene_file_text(scene, header);
 }
 
 std::vector<std::string> lines_of(const std::string& text) {
@@ -162,6 +155,9 @@ RecordOutcome file_run_into_record(const RecordOptions& o) {
   }
   if (!summary.is_object() || !summary.contains("scene") || !summary.contains("git_revision"))
     throw InputError(summary_path.string(), "", "lacks \"scene\" or \"git_revision\": not a granseg run's summary");
+  if (summary.contains("interim"))
+    throw InputError(run, "", "holds the interim results of a run in progress (granseg peek), not a finished run: "
+                              "file the run itself once it has finished");
   if (!valid_name(o.name))
     throw InputError("--name", "",
                      "'" + o.name + "' is not a case name: use letters, digits, '.', '_' and '-', not starting with '.' "

@@ -46,6 +46,7 @@ struct RecordOutcome {
 
 // Files a run. Throws InputError (naming RUN_DIR, NAME or INTO) for an
 // unfinished run (RUN_DIR.partial, or a folder still holding checkpoint.bin),
+// the interim results of a run in progress (granseg peek: "interim" in summary.json),
 // a folder with no readable summary.json, a bad name, or an existing record
 // without `overwrite`.
 RecordOutcome file_run_into_record(const RecordOptions& options);

@@ -407,4 +407,16 @@ nlohmann::json resolved_scene_json(const SceneDescription& scene) {
   return out;
 }
 
+// JSON scalars and arrays of scalars are valid TOML values as nlohmann
+// writes them (shortest round-trip numbers, basic-string escapes).
+std::string scene_file_text(const nlohmann::json& resolved, const std::string& header) {
+  std::string out = header;
+  for (const auto& [table, keys] : resolved.items()) {
+    if (!keys.is_object()) continue;
+    out += "\n[" + table + "]\n";
+    for (const auto& [key, value] : keys.items()) out += key + " = " + value.dump() + "\n";
+  }
+  return out;
+}
+
 }  // namespace granseg

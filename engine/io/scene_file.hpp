@@ -32,4 +32,9 @@ void check_scene(const SceneDescription& scene);
 // resolved where the scene alone decides them), nested by table.
 nlohmann::json resolved_scene_json(const SceneDescription& scene);
 
+// A resolved scene (as resolved_scene_json gives it, e.g. summary.json's
+// "scene") written back as scene-file text after `header` (comment lines):
+// parse_scene reads it back to the same scene.
+std::string scene_file_text(const nlohmann::json& resolved, const std::string& header);
+
 }  // namespace granseg
