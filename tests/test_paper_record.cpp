@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "claims.hpp"
@@ -268,6 +269,42 @@ BOOST_AUTO_TEST_CASE(the_periphery_gap_of_a_recorded_2d_tumbler_is_finite_and_in
   BOOST_TEST(run.at("value").is_number());
   BOOST_TEST(run.at("standard_error").is_number());
   BOOST_TEST(run.at("within") == true);
+}
+
+BOOST_AUTO_TEST_CASE(the_revolutions_to_steady_state_are_read_from_the_passages) {
+  // tumbler2d_revolutions_to_steady_dt16: 4.5 +- 0.5 turns, plus the turns between the last passage dropped as
+  // transient and the first kept. Passages as results/record/tumbler2d-3mm-size_ratio-16 has them.
+  const auto passages = [](int first_kept) {
+    const double turns[] = {0.25, 0.84, 1.41, 1.97, 2.51, 3.04, 3.56, 4.11, 4.65, 5.19, 5.75};
+    std::string csv = "tracer,passage,t,turns,R_ti,R_ti_over_R,kept\n";
+    for (int k = 0; k < 11; ++k)
+      csv += fmt::format("7,{},{},{},0.016,0.66,{}\n", k, 4 * turns[k], turns[k], k >= first_kept ? 1 : 0);
+    return csv;
+  };
+  nlohmann::json s = tumbler(2, 16, 0.003, 0.66, 0.036, 8);
+  s["scene"]["tumbler"]["tracer_start"] = "random";
+  const fs::path rec = fresh_record("revolutions");
+  file_case(rec, "t2d-dt16", s);
+  const ClaimResult none = run_claim(rec, "tumbler2d-revolutions-to-steady");  // no passages.csv
+  BOOST_TEST((none.status == Status::not_run), none.note);
+  BOOST_TEST(none.note.find("passages.csv") != std::string::npos, none.note);
+
+  write(rec / "t2d-dt16" / "passages.csv", passages(3));  // converged from turn 1.97: far from 4-5
+  const ClaimResult early = run_claim(rec, "tumbler2d-revolutions-to-steady");
+  BOOST_TEST((early.status == Status::fail), early.note);
+  BOOST_TEST(early.measured == 1.97);
+  BOOST_TEST(early.added_tolerance == 1.97 - 1.41, boost::test_tools::tolerance(1e-12));
+
+  write(rec / "t2d-dt16" / "passages.csv", passages(8));  // from turn 4.65, the last dropped at 4.11
+  const ClaimResult paper = run_claim(rec, "tumbler2d-revolutions-to-steady");
+  BOOST_TEST((paper.status == Status::pass), paper.note);
+  BOOST_TEST(paper.measured == 4.65);
+
+  s["scene"]["tumbler"]["tracer_start"] = "point";  // not the paper's start
+  file_case(rec, "t2d-dt16", s);
+  const ClaimResult placed = run_claim(rec, "tumbler2d-revolutions-to-steady");
+  BOOST_TEST((placed.status == Status::not_run), placed.note);
+  BOOST_TEST(placed.note.find("not placed at random") != std::string::npos, placed.note);
 }
 
 BOOST_AUTO_TEST_CASE(runs_that_are_not_the_papers_case_are_left_out_and_the_claim_is_not_run) {

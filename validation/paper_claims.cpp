@@ -430,6 +430,40 @@ std::function<Point(const Candidate&)> rt_over_r_series(double series_tracer) {
   };
 }
 
+// The revolutions a tumbler run's tracer took to converge: the turn of its
+// first passage after the transient (the MSER cut of the R_ti series,
+// observables/tumbler_analysis.hpp), from passages.csv. The transient ended
+// between the last passage dropped and that one, so their gap in turns is
+// added (from the start of the rotation when none was dropped).
+Point revolutions_to_steady(const Candidate& c) {
+  Point p;
+  const CsvData t = read_run_csv(*c.run, "passages.csv");
+  const int turns = t.column("turns"), kept = t.column("kept");
+  double before = 0;
+  for (const auto& row : t.rows) {
+    if (row[kept] == 1) {
+      p.value = row[turns];
+      p.added = row[turns] - before;
+      p.about["last_passage_dropped_at_turns"] = before;
+      break;
+    }
+    before = row[turns];
+  }
+  p.about["passages"] = t.rows.size();
+  return p;
+}
+
+// The paper's start (tumbler2d_revolutions_to_steady_dt16): a 3 mm tracer
+// "first placed at random", with passages.csv giving each passage's turns
+// and whether it is kept.
+std::string random_start_with_passages(const Candidate& c) {
+  if (!same(c.tracer_d, 0.003, 1e-3)) return "not the 3 mm tracer";
+  if (c.run->scene("tumbler", "tracer_start") != "random") return "the tracer was not placed at random";
+  const CsvData t = read_run_csv(*c.run, "passages.csv");
+  if (t.column("turns") < 0 || t.column("kept") < 0) return "no passages.csv with turns and kept columns";
+  return {};
+}
+
 const std::string kTwoSeTumbler =
     "twice the standard error of R_t/R (R_t_std / sqrt(kept passages) / R), plus for a tracer of the other series "
     "the paper's 4 % bound on the tracer-size effect";
@@ -474,6 +508,15 @@ void add_tumbler2d(std::vector<Claim>& out) {
                                                                                                      : std::string("not the 3 mm series");
                                                               }});
                    return argmax_ratio(ref, s, rt_over_r);
+                 }});
+  out.push_back({"tumbler2d-revolutions-to-steady",
+                 "2D tumbler of record, 3 mm tracer at d_t/d = 16 placed at random: the revolutions until R_ti has "
+                 "converged (its first passage after the transient), 4 to 5",
+                 "tumbler2d_revolutions_to_steady_dt16", "", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::tumbler2d, 16, 16, "d_t/d = 16, a 3 mm tracer placed at "
+                                                    "random", kMaxTracer, random_start_with_passages});
+                   return compare_each(ref, s, revolutions_to_steady,
+                                       "the turns between the last passage dropped as transient and the first kept");
                  }});
   out.push_back({"tumbler2d-tracer-size-effect",
                  "2D tumbler of record, the same d_t/d with the 3 mm and another tracer up to 6 mm: R_t within 4 %",
