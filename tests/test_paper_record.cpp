@@ -318,6 +318,28 @@ BOOST_AUTO_TEST_CASE(runs_that_are_not_the_papers_case_are_left_out_and_the_clai
   BOOST_TEST(c.details.at("left_out").size() == 2u);
 }
 
+BOOST_AUTO_TEST_CASE(the_beads_below_an_incline_tracer_are_the_gap_under_it_in_small_beads) {
+  // incline3d_dt8_beads_below and incline3d_thin_beads_below_largest: about 4 (+- 0.5) small beads between the
+  // tracer and the plane z = 0, counted as (h - d_t/2)/d; d = 6 mm, no trajectory (nothing added).
+  const fs::path rec = fresh_record("beads-below");
+  file_case(rec, "nath3d-size_ratio-8", incline(8, 0.05));  // (0.05 - 0.024) / 0.006 = 4.33
+  const ClaimResult at8 = run_claim(rec, "nath3d-dt8-beads-below");
+  BOOST_TEST((at8.status == Status::pass), at8.note);
+  BOOST_TEST(at8.measured == 26.0 / 6.0, boost::test_tools::tolerance(1e-12));
+  file_case(rec, "nath3d-size_ratio-8", incline(8, 0.04));  // 2.67
+  BOOST_TEST((run_claim(rec, "nath3d-dt8-beads-below").status == Status::fail));
+  BOOST_TEST((run_claim(rec, "nath3d-largest-beads-below").status == Status::not_run));
+
+  file_case(rec, "nath3d-size_ratio-10", incline(10, 0.054));  // 4.0
+  file_case(rec, "nath3d-size_ratio-12", incline(12, 0.0585));  // 3.75
+  const ClaimResult largest = run_claim(rec, "nath3d-largest-beads-below");
+  BOOST_TEST((largest.status == Status::pass), largest.note);
+  BOOST_TEST(largest.measured == 3.75, boost::test_tools::tolerance(1e-9));  // the worst of the two
+  BOOST_TEST(largest.details.at("runs").size() == 2u);
+  file_case(rec, "nath3d-size_ratio-12", incline(12, 0.066));  // 5.0
+  BOOST_TEST((run_claim(rec, "nath3d-largest-beads-below").status == Status::fail));
+}
+
 BOOST_AUTO_TEST_CASE(a_recorded_incline_curve_passes_or_fails_against_the_paper) {
   // incline3d_dt8_h: 0.05 +- 0.005 m; a trajectory in tracers.csv gives the batch-means error added.
   const fs::path rec = fresh_record("nath3d");

@@ -698,6 +698,17 @@ std::function<Point(const Candidate&)> scaled(std::function<Point(const Candidat
   };
 }
 
+// Small beads between an incline's tracer and the sticky plane z = 0 (the
+// origin of h), as the paper counts them: the gap h - d_t/2 in small-bead
+// diameters d (its own figures, "r_t = 0.024 m ... about 4 small beads
+// remain" at h = 0.05 m, make 4.3 d), not in layers of the packing.
+Point beads_below(const Candidate& c) {
+  Point p = scaled(incline_h, [](const Candidate& k) { return 1.0 / k.d; })(c);
+  p.about["h_over_d"] = p.value;
+  p.value -= 0.5 * c.tracer_d / c.d;
+  return p;
+}
+
 const std::string kTwoSeIncline =
     "twice the batch-means standard error of h (10 batches of the tracer's z after its transient, from the record's "
     "tracers.csv; nothing added when the record has no trajectory)";
@@ -754,6 +765,19 @@ void add_nath3d(std::vector<Claim>& out) {
                    const Selection s = select_runs({Kind::nath3d, 5.0, 12.0, "d_t/d from 5 to 12"});
                    return compare_each(ref, s, scaled(incline_h, [](const Candidate& c) { return 1.0 / c.d; }),
                                        kTwoSeIncline + ", in d");
+                 }});
+  out.push_back({"nath3d-dt8-beads-below",
+                 "thin 3D incline of record, d_t/d = 8: about 4 small beads between the tracer and the plane z = 0, "
+                 "(h - d_t/2)/d",
+                 "incline3d_dt8_beads_below", "", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::nath3d, 8.0, 8.0, "d_t/d = 8"});
+                   return compare_each(ref, s, beads_below, kTwoSeIncline + ", in d");
+                 }});
+  out.push_back({"nath3d-largest-beads-below",
+                 "thin 3D incline of record, d_t/d = 10 and 12: about 4 small beads below the tracer, (h - d_t/2)/d",
+                 "incline3d_thin_beads_below_largest", "", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::nath3d, 10.0, 12.0, "d_t/d = 10 and 12"});
+                   return compare_each(ref, s, beads_below, kTwoSeIncline + ", in d");
                  }});
   for (int ratio : {8, 12}) {
     out.push_back({fmt::format("nath3d-vsink-dt{}", ratio),
