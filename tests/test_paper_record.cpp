@@ -307,6 +307,26 @@ BOOST_AUTO_TEST_CASE(the_revolutions_to_steady_state_are_read_from_the_passages)
   BOOST_TEST(placed.note.find("not placed at random") != std::string::npos, placed.note);
 }
 
+BOOST_AUTO_TEST_CASE(the_flowing_layer_at_ratio_2_is_read_from_the_3mm_series) {
+  // tumbler3d_flow_thickness_dt2: about 8 d (+- 0.5); only the 3 mm tracer's d (1.5 mm) counts.
+  const fs::path rec = fresh_record("flow-thickness");
+  nlohmann::json other = tumbler(2, 2, 0.00485, 0.83, 0.01, 8);
+  other["flowing_layer_thickness_d"] = 8.0;
+  file_case(rec, "t2d-dt2-4.85mm", other);
+  const ClaimResult none = run_claim(rec, "tumbler-flow-thickness-dt2");
+  BOOST_TEST((none.status == Status::not_run), none.note);
+  BOOST_TEST(none.note.find("not the 3 mm series") != std::string::npos, none.note);
+  nlohmann::json s = tumbler(2, 2, 0.003, 0.9, 0.01, 8);
+  s["flowing_layer_thickness_d"] = 7.8;
+  file_case(rec, "t2d-dt2-3mm", s);
+  const ClaimResult near = run_claim(rec, "tumbler-flow-thickness-dt2");
+  BOOST_TEST((near.status == Status::pass), near.note);
+  BOOST_TEST(near.measured == 7.8);
+  s["flowing_layer_thickness_d"] = 5.2;
+  file_case(rec, "t2d-dt2-3mm", s);
+  BOOST_TEST((run_claim(rec, "tumbler-flow-thickness-dt2").status == Status::fail));
+}
+
 BOOST_AUTO_TEST_CASE(runs_that_are_not_the_papers_case_are_left_out_and_the_claim_is_not_run) {
   const fs::path rec = fresh_record("left-out");
   file_case(rec, "slow-drum", tumbler(2, 16, 0.003, 0.55, 0.004, 4, true, 10));

@@ -453,11 +453,16 @@ Point revolutions_to_steady(const Candidate& c) {
   return p;
 }
 
+// A run of the paper's 3 mm series ("" when it is one, else why not).
+std::string three_mm_series(const Candidate& c) {
+  return same(c.tracer_d, 0.003, 1e-3) ? std::string() : std::string("not the 3 mm series");
+}
+
 // The paper's start (tumbler2d_revolutions_to_steady_dt16): a 3 mm tracer
 // "first placed at random", with passages.csv giving each passage's turns
 // and whether it is kept.
 std::string random_start_with_passages(const Candidate& c) {
-  if (!same(c.tracer_d, 0.003, 1e-3)) return "not the 3 mm tracer";
+  if (std::string why = three_mm_series(c); !why.empty()) return why;
   if (c.run->scene("tumbler", "tracer_start") != "random") return "the tracer was not placed at random";
   const CsvData t = read_run_csv(*c.run, "passages.csv");
   if (t.column("turns") < 0 || t.column("kept") < 0) return "no passages.csv with turns and kept columns";
@@ -502,11 +507,8 @@ void add_tumbler2d(std::vector<Claim>& out) {
   out.push_back({"tumbler2d-max-ratio",
                  "2D tumbler of record, 3 mm tracer: R_t/R is largest at d_t/d = 2.5",
                  "tumbler2d_max_ratio_3mm", "tumbler_rt", [](const Reference& ref) {
-                   const Selection s = select_runs({Kind::tumbler2d, 0, 1e9, "the 3 mm tracer", kMaxTracer,
-                                                              [](const Candidate& c) {
-                                                                return same(c.tracer_d, 0.003, 1e-3) ? std::string()
-                                                                                                     : std::string("not the 3 mm series");
-                                                              }});
+                   const Selection s =
+                       select_runs({Kind::tumbler2d, 0, 1e9, "the 3 mm tracer", kMaxTracer, three_mm_series});
                    return argmax_ratio(ref, s, rt_over_r);
                  }});
   out.push_back({"tumbler2d-revolutions-to-steady",
@@ -517,6 +519,21 @@ void add_tumbler2d(std::vector<Claim>& out) {
                                                     "random", kMaxTracer, random_start_with_passages});
                    return compare_each(ref, s, revolutions_to_steady,
                                        "the turns between the last passage dropped as transient and the first kept");
+                 }});
+  out.push_back({"tumbler-flow-thickness-dt2",
+                 "tumbler of record at d_t/d = 2 with the 3 mm tracer (d = 1.5 mm; the record's are 2D, whose "
+                 "thickness the paper finds nearly that of 3D): flowing layer about 8 d thick at the middle",
+                 "tumbler3d_flow_thickness_dt2", "", [](const Reference& ref) {
+                   const Selection s =
+                       select_runs({Kind::tumbler2d, 2, 2, "d_t/d = 2 and the 3 mm tracer", kMaxTracer, three_mm_series});
+                   return compare_each(ref, s, [](const Candidate& c) {
+                     Point p;
+                     const nlohmann::json& js = c.run->summary;
+                     p.value = num(js.value("flowing_layer_thickness_d", nlohmann::json()));
+                     p.about["flowing_layer_thickness"] = js.value("flowing_layer_thickness", nlohmann::json());
+                     return p;
+                   }, "nothing: one map per run (the velocity map's depth where the velocity along the surface "
+                      "reverses, at the surface's middle: observables/tumbler_analysis.hpp)");
                  }});
   out.push_back({"tumbler2d-tracer-size-effect",
                  "2D tumbler of record, the same d_t/d with the 3 mm and another tracer up to 6 mm: R_t within 4 %",
