@@ -360,6 +360,23 @@ BOOST_AUTO_TEST_CASE(the_beads_below_an_incline_tracer_are_the_gap_under_it_in_s
   BOOST_TEST((run_claim(rec, "nath3d-largest-beads-below").status == Status::fail));
 }
 
+BOOST_AUTO_TEST_CASE(the_base_compacity_counts_runs_whose_tracer_did_not_converge) {
+  // incline3d_base_compacity: 0.57 +- 0.005, the base's areal compacity; the tracer's equilibrium is not needed.
+  const fs::path rec = fresh_record("base");
+  nlohmann::json s = incline(4, 0.09, false);
+  s["base_areal_compacity"] = 0.572;
+  file_case(rec, "nath3d-size_ratio-4", s);
+  const ClaimResult near = run_claim(rec, "nath3d-base-compacity");
+  BOOST_TEST((near.status == Status::pass), near.note);
+  BOOST_TEST(near.measured == 0.572);
+  s["base_areal_compacity"] = 0.536;
+  file_case(rec, "nath3d-size_ratio-4", s);
+  BOOST_TEST((run_claim(rec, "nath3d-base-compacity").status == Status::fail));
+  const ClaimResult h = run_claim(rec, "nath3d-max-ratio");  // while the claims on h still need the equilibrium
+  BOOST_TEST((h.status == Status::not_run), h.note);
+  BOOST_TEST(h.note.find("had not converged") != std::string::npos, h.note);
+}
+
 BOOST_AUTO_TEST_CASE(a_recorded_incline_curve_passes_or_fails_against_the_paper) {
   // incline3d_dt8_h: 0.05 +- 0.005 m; a trajectory in tracers.csv gives the batch-means error added.
   const fs::path rec = fresh_record("nath3d");

@@ -114,6 +114,7 @@ struct Filter {
   std::string range_words;                    // "d_t/d from 16 to 33"
   double max_tracer = kMaxTracer;             // [m], tumblers only
   std::function<std::string(const Candidate&)> extra = {};  // another reason to leave a run out
+  bool needs_equilibrium = true;  // false: a claim on the bed itself, whether or not the tracer converged
 };
 
 // "; left out NAME: why" for each run of the kind a claim could not use.
@@ -139,9 +140,9 @@ Selection select_runs(const Filter& f) {
     if (why.empty() && !c.tracer.is_object()) why = "summary.json has no tracer";
     if (why.empty() && f.kind != Kind::nath3d && !(c.tracer_d <= f.max_tracer * (1 + 1e-6)))
       why = fmt::format("tracer d_t = {:.4g} mm, above the {:.4g} mm this claim accepts", 1e3 * c.tracer_d, 1e3 * f.max_tracer);
-    if (why.empty() && !c.tracer.contains("converged"))
+    if (why.empty() && f.needs_equilibrium && !c.tracer.contains("converged"))
       why = "its summary.json says nothing about convergence (written by an older granseg): no equilibrium to compare";
-    if (why.empty() && !c.tracer.value("converged", false))
+    if (why.empty() && f.needs_equilibrium && !c.tracer.value("converged", false))
       why = f.kind == Kind::nath3d ? "the tracer had not converged (still migrating when the run ended): its h is no equilibrium"
                                    : fmt::format("R_t not converged ({} kept passages, 3 needed): run longer",
                                                  c.tracer.value("kept_passages", 0));
@@ -795,6 +796,20 @@ void add_nath3d(std::vector<Claim>& out) {
                  "incline3d_thin_beads_below_largest", "", [](const Reference& ref) {
                    const Selection s = select_runs({Kind::nath3d, 10.0, 12.0, "d_t/d = 10 and 12"});
                    return compare_each(ref, s, beads_below, kTwoSeIncline + ", in d");
+                 }});
+  out.push_back({"nath3d-base-compacity",
+                 "thin 3D incline of record: the rough base (beads frozen on the sticky plane) covers about 0.57 of "
+                 "the plane (areal compacity, sum of pi r^2 over the area)",
+                 "incline3d_base_compacity", "", [](const Reference& ref) {
+                   Filter f{Kind::nath3d, 0, 1e9, "any size ratio"};
+                   f.needs_equilibrium = false;
+                   return compare_each(ref, select_runs(f), [](const Candidate& c) {
+                     Point p;
+                     p.value = num(c.run->summary.value("base_areal_compacity", nlohmann::json()));
+                     p.about["seed"] = c.run->scene("run", "seed");
+                     return p;
+                   }, "nothing: one base per run (runs of one seed and scene share it); the runs listed show the "
+                      "spread between bases");
                  }});
   for (int ratio : {8, 12}) {
     out.push_back({fmt::format("nath3d-vsink-dt{}", ratio),
