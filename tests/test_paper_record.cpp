@@ -327,6 +327,47 @@ BOOST_AUTO_TEST_CASE(the_flowing_layer_at_ratio_2_is_read_from_the_3mm_series) {
   BOOST_TEST((run_claim(rec, "tumbler-flow-thickness-dt2").status == Status::fail));
 }
 
+BOOST_AUTO_TEST_CASE(the_reverse_onset_is_the_first_ratio_whose_tracer_touches_the_layers_bottom) {
+  // tumbler2d_reverse_onset_ratio: in (20, 40] (30 +- 10). A flat surface through the axis, a layer 6 mm thick;
+  // each run's tracer crosses the middle (x = 0) down-slope (towards -x at 15 rpm) three times, its bottom
+  // `gap` small disks above the layer's bottom (+- 0.05 d between crossings).
+  const fs::path rec = fresh_record("reverse-onset");
+  const auto file = [&](const std::string& name, double ratio, double gap) {
+    const double dt = 0.003, d = dt / ratio, thickness = 0.006;
+    nlohmann::json s = tumbler(2, ratio, dt, 0.6, 0.02, 8);
+    s.update({{"flowing_layer_thickness", thickness}, {"surface_height_at_axis", 0.0}, {"surface_angle_deg", 0.0},
+              {"rpm", 15.0}});
+    s["tracers"][0]["convergence_time"] = 0.0;
+    file_case(rec, name, s);
+    std::string csv = "t,tracer,x,z,r,r_over_R\n";
+    for (int k = 0; k < 3; ++k) {
+      const double depth = thickness - 0.5 * dt - (gap + 0.05 * (k - 1)) * d;
+      for (int m = 0; m <= 4; ++m)
+        csv += fmt::format("{},7,{},{},0,0\n", k + 0.01 * m, 0.002 - 0.001 * m, -depth);
+    }
+    write(rec / name / "tracers.csv", csv);
+  };
+  file("t2d-16", 16, 5.0);
+  const ClaimResult clear_only = run_claim(rec, "tumbler2d-reverse-onset-ratio");
+  BOOST_TEST((clear_only.status == Status::not_run), clear_only.note);
+  BOOST_TEST(clear_only.note.find("above 16") != std::string::npos, clear_only.note);
+  file("t2d-24", 24, 0.2);
+  const ClaimResult onset = run_claim(rec, "tumbler2d-reverse-onset-ratio");
+  BOOST_TEST((onset.status == Status::pass), onset.note);
+  BOOST_TEST(onset.measured == 24.0);
+  const auto& curve = onset.details.at("curve");
+  BOOST_TEST_REQUIRE(curve.size() == 2u);
+  BOOST_TEST(curve.at(0).at("crossings") == 3);
+  BOOST_TEST(curve.at(0).at("bottom_gap_d").get<double>() == 5.0, boost::test_tools::tolerance(1e-6));
+  BOOST_TEST(curve.at(1).at("touching_bottom") == true);
+  file("t2d-16", 16, 0.3);  // touching already at 16, clear below at 12: onset 16, outside (20, 40]
+  file("t2d-12", 12, 4.0);
+  file("t2d-24", 24, 0.2);
+  const ClaimResult early = run_claim(rec, "tumbler2d-reverse-onset-ratio");
+  BOOST_TEST((early.status == Status::fail), early.note);
+  BOOST_TEST(early.measured == 16.0);
+}
+
 BOOST_AUTO_TEST_CASE(runs_that_are_not_the_papers_case_are_left_out_and_the_claim_is_not_run) {
   const fs::path rec = fresh_record("left-out");
   file_case(rec, "slow-drum", tumbler(2, 16, 0.003, 0.55, 0.004, 4, true, 10));

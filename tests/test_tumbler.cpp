@@ -75,6 +75,33 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(wall_follows_exact_rotation_for_ten_turns, T, Dims
   BOOST_TEST(worst_v < 1e-12);
 }
 
+BOOST_AUTO_TEST_CASE(flowing_layer_crossings_of_a_synthetic_trajectory) {
+  // A surface at 20 degrees through z = 1 mm above the axis, a layer 6 mm
+  // thick. The tracer runs down-slope 2 mm below the surface, then 8 mm
+  // below it (beneath the layer), then back up-slope 2 mm below: only the
+  // first is a crossing of the flowing layer, at t = 0.01 s, 2 mm deep.
+  const double angle = 20, a = 0.001, thickness = 0.006, omega = 1.0;
+  const double c = std::cos(angle * std::numbers::pi / 180), sn = std::sin(angle * std::numbers::pi / 180);
+  std::vector<double> t, x, z;
+  const auto at = [&](double s, double depth, double along) {  // along the surface from the normal line
+    const double normal = a * c - depth;
+    t.push_back(s), x.push_back(-normal * sn + along * c), z.push_back(normal * c + along * sn);
+  };
+  for (int k = 0; k <= 20; ++k) at(0.001 * k, 0.002, 0.01 - 0.001 * k);           // down-slope, in the layer
+  for (int k = 0; k <= 20; ++k) at(0.1 + 0.001 * k, 0.008, 0.01 - 0.001 * k);     // down-slope, below it
+  for (int k = 0; k <= 20; ++k) at(0.2 + 0.001 * k, 0.002, -0.01 + 0.001 * k);    // up-slope, in the layer
+  const auto cs = flowing_layer_crossings(t, x, z, a, angle, thickness, omega);
+  BOOST_TEST_REQUIRE(cs.size() == 1u);
+  BOOST_TEST(cs[0].t == 0.01, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(cs[0].depth == 0.002, boost::test_tools::tolerance(1e-9));
+  // The opposite rotation: the mirrored trajectory (x, and the surface's slope) gives the same crossing.
+  std::vector<double> xm(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) xm[k] = -x[k];
+  const auto mirrored = flowing_layer_crossings(t, xm, z, a, -angle, thickness, -omega);
+  BOOST_TEST_REQUIRE(mirrored.size() == 1u);
+  BOOST_TEST(mirrored[0].depth == 0.002, boost::test_tools::tolerance(1e-9));
+}
+
 BOOST_AUTO_TEST_CASE(passages_of_a_synthetic_trajectory) {
   // Solid-body rotation at 15 rpm at radius r_k during turn k (the tracer
   // changes radius while on top, as it would in the flowing layer): crossings
@@ -172,6 +199,16 @@ BOOST_AUTO_TEST_CASE(small_drum_rolls_with_a_flat_surface_and_a_closed_energy_ba
   BOOST_TEST(double(e["work_walls"]) > 0.0);
   BOOST_TEST(std::abs(double(e["relative_residual"])) < 1e-3);
   BOOST_TEST(int(js["passages"]) >= 1);
+  // Where the tracer flows in the layer: none before it has converged; then
+  // its gaps above and below and its diameter add up to the layer.
+  const auto& tracer = js["tracers"][0];
+  BOOST_TEST_REQUIRE(tracer.contains("layer_crossings"));
+  if (bool(tracer["converged"]) && int(tracer["layer_crossings"]) > 0)
+    BOOST_TEST(double(tracer["layer_top_gap_d"]) + double(tracer["layer_bottom_gap_d"]) +
+                   double(tracer["size_ratio"]) == double(js["flowing_layer_thickness_d"]),
+               boost::test_tools::tolerance(1e-9));
+  else
+    BOOST_TEST(tracer["layer_bottom_gap_d"].is_null());
   // The planned size (the validation report's cost projections) is what was
   // built, but for the small beads the tracer displaced.
   const PlannedSize plan = planned_size(s);

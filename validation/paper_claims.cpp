@@ -31,6 +31,7 @@
 
 #include "io/input_error.hpp"
 #include "io/sweep_file.hpp"
+#include "observables/tumbler_analysis.hpp"
 
 namespace granseg::validation {
 namespace fs = std::filesystem;
@@ -470,6 +471,76 @@ std::string random_start_with_passages(const Candidate& c) {
   return {};
 }
 
+// Where a tumbler run's tracer flows in the layer (observables/
+// tumbler_analysis.hpp: its crossings of the layer's middle after its
+// convergence, from the record's tracers.csv and the surface and thickness of
+// summary.json), in small-bead diameters; the bottom gap's standard error
+// from the crossings' spread. NaN gaps when the run has no crossing to count.
+struct LayerGaps {
+  double top = NAN, bottom = NAN, standard_error = NAN;
+  std::size_t crossings = 0;
+};
+LayerGaps layer_gaps(const Candidate& c) {
+  const nlohmann::json& js = c.run->summary;
+  const CsvData tr = read_run_csv(*c.run, "tracers.csv");
+  const int it = tr.column("t"), ix = tr.column("x"), iz = tr.column("z"), id = tr.column("tracer");
+  LayerGaps g;
+  if (it < 0 || ix < 0 || iz < 0) return g;
+  std::vector<double> t, x, z;
+  for (const auto& row : tr.rows)
+    if (id < 0 || row[id] == num(c.tracer.value("id", nlohmann::json())))
+      t.push_back(row[it]), x.push_back(row[ix]), z.push_back(row[iz]);
+  const double thickness = num(js.value("flowing_layer_thickness", nlohmann::json()));
+  const double omega = num(js.value("rpm", nlohmann::json()));  // its sign is the rotation's
+  const auto crossings = flowing_layer_crossings(t, x, z, num(js.value("surface_height_at_axis", nlohmann::json())),
+                                                 num(js.value("surface_angle_deg", nlohmann::json())), thickness, omega);
+  const double from = num(c.tracer.value("convergence_time", nlohmann::json()));
+  const LayerPlace p = layer_place(crossings, std::isfinite(from) ? from : 0.0, thickness, c.tracer_d);
+  g.crossings = p.crossings;
+  g.top = p.top_gap / c.d;
+  g.bottom = p.bottom_gap / c.d;
+  if (p.crossings >= 2) g.standard_error = p.depth_std / std::sqrt(double(p.crossings)) / c.d;
+  return g;
+}
+
+// The reverse position's onset: the smallest ratio whose tracer flows
+// touching the bottom of the layer (its bottom within half a small bead of
+// it, twice the gap's standard error allowed), above the largest ratio whose
+// tracer does not, judged on each run's crossings of the layer's middle.
+Measurement reverse_onset_ratio(const Reference& ref, const Selection& s) {
+  nlohmann::json details = s.details(), curve = nlohmann::json::array();
+  std::vector<std::pair<double, bool>> pts;  // ratio, touching
+  for (const Candidate& c : s.used) {
+    const LayerGaps g = layer_gaps(c);
+    if (g.crossings == 0) continue;
+    const double se = std::isfinite(g.standard_error) ? g.standard_error : 0.0;
+    const bool touching = g.bottom <= 0.5 + 2 * se;
+    pts.push_back({c.ratio, touching});
+    curve.push_back({{"name", c.run->name}, {"size_ratio", c.ratio}, {"crossings", g.crossings},
+                     {"top_gap_d", g.top}, {"bottom_gap_d", g.bottom}, {"bottom_gap_standard_error_d", se},
+                     {"touching_bottom", touching}});
+  }
+  std::sort(pts.begin(), pts.end());
+  details["curve"] = curve;
+  details["touching_rule"] = "bottom gap (thickness - depth - d_t/2)/d <= 0.5 + 2 standard errors, the depth the mean over "
+                             "the tracer's crossings of the layer's middle after its convergence";
+  double clear = NAN, onset = NAN;
+  for (const auto& [ratio, touching] : pts)
+    if (!touching) clear = ratio;
+  for (const auto& [ratio, touching] : pts)
+    if (touching && ratio > clear && std::isnan(onset)) onset = ratio;
+  if (std::isnan(clear))
+    throw NotRun("no ratio of record has its tracer clear of the layer's bottom" + left_out_words(details) + "; curve " +
+                     curve.dump(),
+                 details);
+  if (std::isnan(onset))
+    throw NotRun(fmt::format("no ratio of record above {:g} (the largest clear of the bottom) has its tracer touching "
+                             "the layer's bottom{}; curve {}",
+                             clear, left_out_words(details), curve.dump()),
+                 details);
+  return placed_ratio(ref, details, onset, clear, "the onset of the reverse position");
+}
+
 const std::string kTwoSeTumbler =
     "twice the standard error of R_t/R (R_t_std / sqrt(kept passages) / R), plus for a tracer of the other series "
     "the paper's 4 % bound on the tracer-size effect";
@@ -535,6 +606,12 @@ void add_tumbler2d(std::vector<Claim>& out) {
                      return p;
                    }, "nothing: one map per run (the velocity map's depth where the velocity along the surface "
                       "reverses, at the surface's middle: observables/tumbler_analysis.hpp)");
+                 }});
+  out.push_back({"tumbler2d-reverse-onset-ratio",
+                 "2D tumbler of record: the smallest d_t/d whose tracer flows touching the bottom of the flowing "
+                 "layer (above those clear of it) lies in (20, 40]",
+                 "tumbler2d_reverse_onset_ratio", "", [](const Reference& ref) {
+                   return reverse_onset_ratio(ref, select_runs({Kind::tumbler2d, 0, 1e9, "any size ratio"}));
                  }});
   out.push_back({"tumbler2d-tracer-size-effect",
                  "2D tumbler of record, the same d_t/d with the 3 mm and another tracer up to 6 mm: R_t within 4 %",

@@ -29,6 +29,44 @@ std::vector<Passage> static_zone_passages(std::span<const double> t, std::span<c
   return out;
 }
 
+std::vector<LayerCrossing> flowing_layer_crossings(std::span<const double> t, std::span<const double> x,
+                                                   std::span<const double> z, double height_at_axis,
+                                                   double angle_deg, double thickness, double omega) {
+  if (t.size() != x.size() || t.size() != z.size())
+    throw std::invalid_argument("flowing_layer_crossings: t, x and z differ in size");
+  std::vector<LayerCrossing> out;
+  if (!(thickness > 0)) return out;  // no layer found (NaN)
+  const double a = angle_deg * std::numbers::pi / 180.0, c = std::cos(a), s = std::sin(a);
+  const double sense = omega >= 0 ? 1.0 : -1.0;
+  const double surface = height_at_axis * c;  // the surface's point on the normal line, as a coordinate along it
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    // Along the surface (up-slope positive, times the sense) and along its normal.
+    const double u0 = sense * (x[k - 1] * c + z[k - 1] * s), u1 = sense * (x[k] * c + z[k] * s);
+    if (!(u0 > 0.0 && u1 <= 0.0)) continue;
+    const double f = u0 / (u0 - u1);
+    const double n0 = -x[k - 1] * s + z[k - 1] * c, n1 = -x[k] * s + z[k] * c;
+    const double depth = surface - (n0 + f * (n1 - n0));
+    if (depth > thickness) continue;  // below the layer: the solid-body part
+    out.push_back({t[k - 1] + f * (t[k] - t[k - 1]), depth});
+  }
+  return out;
+}
+
+LayerPlace layer_place(std::span<const LayerCrossing> crossings, double from, double thickness, double tracer_d) {
+  std::vector<double> depths;
+  for (const LayerCrossing& c : crossings)
+    if (c.t >= from) depths.push_back(c.depth);
+  LayerPlace p;
+  if (depths.empty()) return p;
+  const MeanStd ms = mean_std(depths);
+  p.crossings = ms.n;
+  p.depth = ms.mean;
+  p.depth_std = ms.stddev;
+  p.top_gap = ms.mean - 0.5 * tracer_d;
+  p.bottom_gap = thickness - ms.mean - 0.5 * tracer_d;
+  return p;
+}
+
 RadialPosition radial_position(std::span<const double> radii, std::size_t min_kept) {
   RadialPosition r;
   r.passages = radii.size();

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -44,6 +45,35 @@ struct RadialPosition {
   bool converged = false;
 };
 RadialPosition radial_position(std::span<const double> radii, std::size_t min_kept = 3);
+
+// The tracer's depth in the flowing layer (the paper's "depth within the
+// flowing layer", judged on trajectories: surface, intermediate, touching
+// the bottom). Taken where the tracer crosses the middle of the flowing
+// layer: the line through the axis normal to the fitted free surface z =
+// height_at_axis + x tan(angle), crossed down-slope (against the rotation:
+// towards -x along the surface for omega > 0). depth: of the tracer's centre
+// below the surface along that line, interpolated linearly between the two
+// samples; only crossings within the flowing layer (depth at most
+// `thickness`, the layer's bottom there) are listed.
+struct LayerCrossing {
+  double t = 0;      // interpolated crossing time [s]
+  double depth = 0;  // centre below the free surface [m]
+};
+std::vector<LayerCrossing> flowing_layer_crossings(std::span<const double> t, std::span<const double> x,
+                                                   std::span<const double> z, double height_at_axis,
+                                                   double angle_deg, double thickness, double omega);
+
+// The crossings from time `from` on, summed up for a tracer of diameter
+// tracer_d: the mean depth of its centre and its spread, and the gaps from
+// its top to the surface (depth - d_t/2) and from its bottom to the layer's
+// bottom (thickness - depth - d_t/2; 0: touching it, the reverse position).
+// NaN when no crossing counts.
+struct LayerPlace {
+  std::size_t crossings = 0;
+  double depth = std::numeric_limits<double>::quiet_NaN(), depth_std = depth;  // [m]
+  double top_gap = depth, bottom_gap = depth;                                  // [m]
+};
+LayerPlace layer_place(std::span<const LayerCrossing> crossings, double from, double thickness, double tracer_d);
 
 // A map of the mean velocity and the packing fraction of beads on a square
 // grid of bins x bins over [-half_width, half_width]^2 in (x, z). A bead is

@@ -437,6 +437,8 @@ RunOutput Tumbler<Sys>::flow() {
                             : std::vector<std::string>{"t", "tracer", "x", "z", "r", "r_over_R"}, {}};
   Table passage_table{{"tracer", "passage", "t", "turns", "R_ti", "R_ti_over_R", "kept"}, {}};
   nlohmann::json jt = nlohmann::json::array();
+  const VelocityMap& map = flow_.map;
+  const SurfaceAnalysis sa = analyse_surface(map, R_, depth());  // also where each tracer flows in the layer
   for (std::size_t k = 0; k < flow_.tracers.size(); ++k) {
     std::vector<double> x(ns), z(ns);
     for (std::size_t m = 0; m < ns; ++m) {
@@ -467,6 +469,16 @@ RunOutput Tumbler<Sys>::flow() {
                           {"kept_passages", rp.kept},
                           {"converged", rp.converged},
                           {"convergence_time", rp.transient < passages.size() ? num(passages[rp.transient].t) : nullptr}};
+    // Where it flows in the layer, once converged (a tracer still migrating has no place yet).
+    const auto crossings = flowing_layer_crossings(fs.t, x, z, sa.height_at_axis, sa.angle_deg,
+                                                   sa.flowing_layer_thickness, sys_.walls.omega);
+    const LayerPlace lp = layer_place(crossings, rp.converged ? passages[rp.transient].t : INFINITY,
+                                      sa.flowing_layer_thickness, dt_);
+    one.update({{"layer_crossings", lp.crossings},
+                {"layer_depth_d", num(lp.depth / d_)},
+                {"layer_depth_std_d", num(lp.depth_std / d_)},
+                {"layer_top_gap_d", num(lp.top_gap / d_)},
+                {"layer_bottom_gap_d", num(lp.bottom_gap / d_)}});
     jt.push_back(one);
     if (k == 0) {
       js["R_t"] = one["R_t"];
@@ -484,8 +496,6 @@ RunOutput Tumbler<Sys>::flow() {
   js["rpm"] = s_.tumbler.rpm;
 
   // Maps, surface, flowing layer, streamlines.
-  const VelocityMap& map = flow_.map;
-  const SurfaceAnalysis sa = analyse_surface(map, R_, depth());
   js["map_samples"] = map.samples;
   js["flowing_layer_thickness"] = num(sa.flowing_layer_thickness);
   js["flowing_layer_thickness_d"] = num(sa.flowing_layer_thickness / d_);
