@@ -10,6 +10,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -190,6 +191,16 @@ BOOST_AUTO_TEST_CASE(a_recorded_tumbler_passes_or_fails_against_the_paper) {
                  std::string::npos, md);
   const std::string csv = read(out / "tumbler_rt.csv");
   BOOST_TEST(csv.find("\n1,16,0.557") != std::string::npos, csv);  // the point drawn, series 1 (2D, 3 mm)
+  // It lists the references no claim checks, and not those a claim checks.
+  const auto js = nlohmann::json::parse(read(out / "validation.json"));
+  const auto& unchecked = js.at("unchecked_references");
+  const auto listed = [&](const std::string& id) {
+    return std::find(unchecked.begin(), unchecked.end(), id) != unchecked.end();
+  };
+  BOOST_TEST(listed("incline2d_max_ratio"));  // no 2D incline curve is claimed
+  BOOST_TEST(!listed("tumbler2d_rt_over_r_asymptote_3mm"));
+  BOOST_TEST(!listed("restitution"));  // a default-tier claim's
+  BOOST_TEST(md.find("`incline2d_max_ratio`") != std::string::npos);
 }
 
 // A run of record resumed by other builds names them all: the report's

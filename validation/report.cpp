@@ -22,6 +22,7 @@
 #include "core/build_info.hpp"
 #include "io/results_files.hpp"
 #include "io/markup.hpp"
+#include "claims.hpp"
 #include "figures.hpp"
 #include "record.hpp"
 
@@ -146,6 +147,21 @@ std::string read_bytes(const std::string& path) {
 
 // ---- documents -------------------------------------------------------------
 
+// The references of the folder that no claim of either tier checks (the
+// statements granseg has no run or measurement for yet), by id: the paper
+// tier's report lists them, so that it shows what it leaves unchecked as well
+// as what it checks.
+std::vector<Reference> unchecked_references(const TierResult& r) {
+  if (r.reference_path.empty()) return {};
+  std::set<std::string> checked;
+  for (Tier t : {Tier::default_tier, Tier::paper})
+    for (const Claim& c : claims(t)) checked.insert(c.reference_id);
+  std::vector<Reference> out;
+  for (const auto& [id, ref] : load_reference_folder(r.reference_path))
+    if (!checked.count(id)) out.push_back(ref);
+  return out;
+}
+
 nlohmann::json to_json(const TierResult& r, const ReportOutcome& fig, const ReportOptions& opt) {
   nlohmann::json claims = nlohmann::json::array();
   for (const auto& c : r.claims) {
@@ -202,6 +218,9 @@ nlohmann::json to_json(const TierResult& r, const ReportOutcome& fig, const Repo
                         {"claims", claims}};
   if (r.claims.empty()) doc["note"] = fmt::format("the {} tier has no cases yet", to_string(r.tier));
   if (r.tier == Tier::paper) {
+    nlohmann::json unchecked = nlohmann::json::array();
+    for (const Reference& ref : unchecked_references(r)) unchecked.push_back(ref.id);
+    doc["unchecked_references"] = unchecked;
     doc["record_folder"] = record_dir();
     doc["figure_costs"] = costs_json(fig.figure_costs, fig.cores);
   }
@@ -291,6 +310,20 @@ std::string markdown(const TierResult& r, const ReportOutcome& fig, const Report
       md << fmt::format("- Tolerance: {} {}. {}\n\n", num(ref->tolerance), to_string(ref->tolerance_type),
                         ref->tolerance_reason);
     }
+  }
+  if (r.tier == Tier::paper) {
+    const std::vector<Reference> unchecked = unchecked_references(r);
+    md << "## Values no claim checks yet\n\n";
+    md << fmt::format("{} references of `{}` have no claim in either tier (each reference's quantity says which "
+                      "run or measurement it needs); they are listed so that this report shows what it leaves "
+                      "unchecked as well as what it checks.\n\n",
+                      unchecked.size(), r.reference_path);
+    for (const Reference& ref : unchecked) {
+      std::string q = ref.quantity;
+      if (q.size() > 160) q = q.substr(0, 157) + "...";
+      md << fmt::format("- `{}`: {}\n", ref.id, md_cell(q));
+    }
+    md << "\n";
   }
   md << "## How to rerun\n\n";
   md << "```\n" << opt.rerun_command << "\n```\n\n";

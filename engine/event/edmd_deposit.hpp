@@ -456,13 +456,13 @@ class EdmdDeposit : EventLoop<EdmdDeposit<D>> {
     for_cells(lists_.cell(i), -1, 0, [&](std::int32_t j, const Vec& shift) {
       if (fixed_[j]) return;
       const Bead& bj = beads_[j];
-      const auto k = static_cast<std::uint32_t>(j);
-      EarliestContact earliest = earliest_in_hand(k);
+      const auto falling = static_cast<std::uint32_t>(j);
+      EarliestContact earliest = earliest_in_hand(falling);
       const double dt = now_ - bj.t;
       const Vec xj = bj.x + bj.v * dt + 0.5 * dt * dt * g_;
       const Vec vj = bj.v + dt * g_;
       earliest.offer(flight::static_contact_time(Vec(b.x - shift - xj), Vec(-vj), a, b.r + bj.r, earliest.best), i);
-      if (earliest.found) keep_earliest(k, earliest), schedule(k);
+      if (earliest.found) keep_earliest(falling, earliest), schedule(falling);
     });
   }
 

@@ -379,7 +379,8 @@ class EdmdSystem : EventLoop<EdmdSystem<D, Gravity, Spin, Walls, LargeBeads>> {
   using Loop = EventLoop<EdmdSystem>;
   using typename Loop::Prediction;
   using Loop::now_, Loop::counter_, Loop::pred_, Loop::calendar_;
-  using Loop::reset_events, Loop::schedule, Loop::step, Loop::contact_holds, Loop::earliest_in_hand, Loop::keep_earliest;
+  using Loop::reset_events, Loop::schedule, Loop::step;
+  using Loop::contact_holds, Loop::earliest_in_hand, Loop::keep_earliest;
 
   Box<D> box_;
   EdmdSettings settings_;

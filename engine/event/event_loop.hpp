@@ -13,16 +13,16 @@
 //
 // EventLoop<Engine> holds that bookkeeping and the dispatch; the engine
 // (derived from it, and a friend of it) gives the physics:
-//   advance(i)            bead i's stored state brought to the present;
-//   search(i, axis, layer) the earliest contact of bead i (at the present)
-//                         with the beads of the cells around it, or (axis >= 0)
-//                         of their one layer at `layer` along `axis`, kept
-//                         with keep_earliest;
-//   predict_crossing(i)   pred_[i].crossing, axis and dir;
-//   cross(i)              the crossing due (or, axis < 0, an engine's own
-//                         event: a wall, the floor);
-//   collide(i, j)         the collision due;
-//   counters_.stale       a count of the stale predictions met.
+//   advance(i)              bead i's stored state brought to the present;
+//   search(i, axis, layer)  the earliest contact of bead i (at the present)
+//                           with the beads of the cells around it, or (axis
+//                           >= 0) of their one layer at `layer` along `axis`,
+//                           kept with keep_earliest;
+//   predict_crossing(i)     pred_[i].crossing, axis and dir;
+//   cross(i)                the crossing due (or, axis < 0, an engine's own
+//                           event: a wall, the floor);
+//   collide(i, j)           the collision due;
+//   counters_.stale         a count of the stale predictions met.
 // An engine may hide predict(i) with its own.
 #pragma once
 
