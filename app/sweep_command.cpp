@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/input_error.hpp"
 #include "io/scene_file.hpp"
 #include "io/sweep_file.hpp"
@@ -67,6 +68,21 @@ const char* to_string(CaseState s) {
     case CaseState::pending: break;
   }
   return "pending";
+}
+
+// Where an interrupted case's last checkpoint is: " (settling, t = 0.4 s)",
+// " (t = 4.8 s of 24 s)", or " (no checkpoint yet)".
+std::string where_interrupted(const fs::path& dir) {
+  const fs::path ckpt = fs::path(dir.string() + ".partial") / "checkpoint.bin";
+  if (!fs::exists(ckpt)) return " (no checkpoint yet)";
+  try {
+    const CheckpointHeader h = read_checkpoint_file(ckpt.string()).header;
+    if (h.stage == CheckpointStage::settling) return fmt::format(" (settling, t = {:.4g} s)", h.flow_time);
+    const double dt = h.flow_step > 0 ? h.flow_time / double(h.flow_step) : 0.0;
+    return fmt::format(" (t = {:.4g} s of {:.4g} s)", h.flow_time, dt * double(h.flow_steps));
+  } catch (const std::exception& e) {
+    return fmt::format(" (checkpoint unreadable: {})", e.what());
+  }
 }
 
 // The run.duration each case will have (its scene with the case's --set).
@@ -219,7 +235,8 @@ CLI::App* add_sweep_command(CLI::App& app) {
   sub->add_flag("--slurm", options.slurm, "write --out/sweep.slurm and cases.txt (a SLURM job array) and stop");
   sub->add_flag("--list", options.list,
                 "list the cases and their state (finished; shorter: finished, but shorter than the sweep's "
-                "run.duration, to be extended; interrupted; pending) and stop");
+                "run.duration, to be extended; interrupted, or running elsewhere, with its last checkpoint's "
+                "time; pending) and stop");
   return sub;
 }
 
@@ -231,8 +248,10 @@ int run_sweep_command(const CLI::App&) {
     for (std::size_t k = 0; k < sw.cases.size(); ++k) {
       std::string sets;
       for (const auto& s : sw.cases[k].sets) sets += " " + s;
-      std::printf("%-12s %s:%s\n", to_string(state_of(out / sw.cases[k].name, duration[k])),
-                  sw.cases[k].name.c_str(), sets.c_str());
+      const fs::path dir = out / sw.cases[k].name;
+      const CaseState st = state_of(dir, duration[k]);
+      std::printf("%-12s %s:%s%s\n", to_string(st), sw.cases[k].name.c_str(), sets.c_str(),
+                  st == CaseState::interrupted ? where_interrupted(dir).c_str() : "");
     }
     return 0;
   }

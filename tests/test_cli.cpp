@@ -481,6 +481,24 @@ BOOST_AUTO_TEST_CASE(sweep_extends_finished_cases_to_a_longer_duration) {
   BOOST_TEST(mentions(r.output, "1 finished, 0 to run"));
 }
 
+// `sweep --list` says where an interrupted case stands: its last checkpoint's time.
+BOOST_AUTO_TEST_CASE(sweep_lists_where_an_interrupted_case_stands) {
+  const fs::path scene = write_file("sweep_list.toml", tiny_incline);
+  const fs::path sweep = write_file("list.toml", "scene = \"" + scene.string() +
+                                                     "\"\n[set]\n\"run.checkpoint_interval\" = 0.02\n"
+                                                     "[vary]\n\"scene.size_ratio\" = [2.0, 3.0]\n");
+  const fs::path out = work / "sweep_list";
+  fs::remove_all(out);
+  const auto r0 = granseg("run " + scene.string() + " --out " + (out / "size_ratio-2").string() +
+                          " --set run.checkpoint_interval=0.02 --set scene.size_ratio=2 --stop-after-steps 11000");
+  BOOST_TEST(r0.status == 3, r0.output);
+  const auto r = granseg("sweep " + sweep.string() + " --out " + out.string() + " --list");
+  BOOST_TEST(r.status == 0, r.output);
+  BOOST_TEST(mentions(r.output, "interrupted  size_ratio-2"));
+  BOOST_TEST(mentions(r.output, "(t = 0.02 s of 0.05 s)"));
+  BOOST_TEST(mentions(r.output, "pending      size_ratio-3"));
+}
+
 // `granseg pack`: a jammed bidisperse disk packing written as VTP and LAMMPS
 // data; the data file read back (by hand: this file keeps to the command
 // line) has the 300 disks, no overlaps across the periodic box, and the
