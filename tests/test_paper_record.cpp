@@ -338,25 +338,61 @@ BOOST_AUTO_TEST_CASE(the_flowing_layer_at_ratio_2_is_read_from_the_3mm_series) {
   BOOST_TEST((run_claim(rec, "tumbler-flow-thickness-dt2").status == Status::fail));
 }
 
+// A 2D tumbler run of the 3 mm series whose tracer crosses the layer's middle
+// (x = 0) down-slope (towards -x at 15 rpm) `crossings` times, its bottom
+// `gap` small disks above the layer's bottom (+- 0.05 d between crossings);
+// a flat surface through the axis, a layer 6 mm thick.
+void file_layer_crossings(const fs::path& rec, const std::string& name, double ratio, double gap, int crossings = 3,
+                          double thickness_d = NAN) {
+  const double dt = 0.003, d = dt / ratio, thickness = 0.006;
+  nlohmann::json s = tumbler(2, ratio, dt, 0.6, 0.02, 8);
+  s.update({{"flowing_layer_thickness", thickness}, {"surface_height_at_axis", 0.0}, {"surface_angle_deg", 0.0},
+            {"rpm", 15.0}});
+  if (std::isfinite(thickness_d)) s["flowing_layer_thickness_d"] = thickness_d;
+  s["tracers"][0]["convergence_time"] = 0.0;
+  file_case(rec, name, s);
+  std::string csv = "t,tracer,x,z,r,r_over_R\n";
+  for (int k = 0; k < 3; ++k) {
+    const double depth = thickness - 0.5 * dt - (gap + 0.05 * (k - 1)) * d;
+    for (int m = 0; m <= 4; ++m)  // from x = +2 mm to -2 mm, or, past `crossings`, staying at x > 0
+      csv += fmt::format("{},7,{},{},0,0\n", k + 0.01 * m, k < crossings ? 0.002 - 0.001 * m : 0.002 + 0.001 * m,
+                         -depth);
+  }
+  write(rec / name / "tracers.csv", csv);
+}
+
+BOOST_AUTO_TEST_CASE(at_ratio_20_the_layer_thickness_and_the_disks_below_the_tracer_are_read_from_its_run) {
+  // tumbler2d_dt20_flow_thickness: 25 d (+- 0.5); tumbler2d_dt20_beads_below: 6 (+- 0.5).
+  const fs::path rec = fresh_record("dt20");
+  file_layer_crossings(rec, "t2d-16", 16, 6.0, 3, 25.0);  // not 20: no case for either claim
+  for (const char* id : {"tumbler2d-dt20-flow-thickness", "tumbler2d-dt20-beads-below"}) {
+    const ClaimResult none = run_claim(rec, id);
+    BOOST_TEST((none.status == Status::not_run), none.note);
+  }
+  file_layer_crossings(rec, "t2d-20", 20, 6.2, 3, 25.3);
+  const ClaimResult thick = run_claim(rec, "tumbler2d-dt20-flow-thickness");
+  BOOST_TEST((thick.status == Status::pass), thick.note);
+  BOOST_TEST(thick.measured == 25.3);
+  const ClaimResult below = run_claim(rec, "tumbler2d-dt20-beads-below");
+  BOOST_TEST((below.status == Status::pass), below.note);
+  BOOST_TEST(below.measured == 6.2, boost::test_tools::tolerance(1e-6));
+  file_layer_crossings(rec, "t2d-20", 20, 3.0, 3, 33.0);
+  BOOST_TEST((run_claim(rec, "tumbler2d-dt20-flow-thickness").status == Status::fail));
+  const ClaimResult deep = run_claim(rec, "tumbler2d-dt20-beads-below");
+  BOOST_TEST((deep.status == Status::fail), deep.note);
+  BOOST_TEST(deep.measured == 3.0, boost::test_tools::tolerance(1e-6));
+  file_layer_crossings(rec, "t2d-20", 20, 6.0, 0, 25.0);  // its tracer never crosses the middle
+  const ClaimResult uncrossed = run_claim(rec, "tumbler2d-dt20-beads-below");
+  BOOST_TEST((uncrossed.status == Status::not_run), uncrossed.note);
+  BOOST_TEST(uncrossed.note.find("never crosses") != std::string::npos, uncrossed.note);
+}
+
 BOOST_AUTO_TEST_CASE(the_reverse_onset_is_the_first_ratio_whose_tracer_touches_the_layers_bottom) {
-  // tumbler2d_reverse_onset_ratio: in (20, 40] (30 +- 10). A flat surface through the axis, a layer 6 mm thick;
-  // each run's tracer crosses the middle (x = 0) down-slope (towards -x at 15 rpm) three times, its bottom
-  // `gap` small disks above the layer's bottom (+- 0.05 d between crossings).
+  // tumbler2d_reverse_onset_ratio: in (20, 40] (30 +- 10); each run's tracer crosses the layer's middle three
+  // times, `gap` small disks above its bottom (file_layer_crossings).
   const fs::path rec = fresh_record("reverse-onset");
   const auto file = [&](const std::string& name, double ratio, double gap) {
-    const double dt = 0.003, d = dt / ratio, thickness = 0.006;
-    nlohmann::json s = tumbler(2, ratio, dt, 0.6, 0.02, 8);
-    s.update({{"flowing_layer_thickness", thickness}, {"surface_height_at_axis", 0.0}, {"surface_angle_deg", 0.0},
-              {"rpm", 15.0}});
-    s["tracers"][0]["convergence_time"] = 0.0;
-    file_case(rec, name, s);
-    std::string csv = "t,tracer,x,z,r,r_over_R\n";
-    for (int k = 0; k < 3; ++k) {
-      const double depth = thickness - 0.5 * dt - (gap + 0.05 * (k - 1)) * d;
-      for (int m = 0; m <= 4; ++m)
-        csv += fmt::format("{},7,{},{},0,0\n", k + 0.01 * m, 0.002 - 0.001 * m, -depth);
-    }
-    write(rec / name / "tracers.csv", csv);
+    file_layer_crossings(rec, name, ratio, gap);
   };
   file("t2d-16", 16, 5.0);
   const ClaimResult clear_only = run_claim(rec, "tumbler2d-reverse-onset-ratio");

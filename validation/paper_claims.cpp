@@ -541,6 +541,18 @@ Measurement reverse_onset_ratio(const Reference& ref, const Selection& s) {
   return placed_ratio(ref, details, onset, clear, "the onset of the reverse position");
 }
 
+// The flowing layer's thickness in small-bead diameters: the velocity map's
+// depth where the velocity along the surface reverses, at the surface's
+// middle (observables/tumbler_analysis.hpp).
+Point flow_thickness_in_d(const Candidate& c) {
+  Point p;
+  const nlohmann::json& js = c.run->summary;
+  p.value = num(js.value("flowing_layer_thickness_d", nlohmann::json()));
+  p.about["flowing_layer_thickness"] = js.value("flowing_layer_thickness", nlohmann::json());
+  return p;
+}
+const std::string kOneMapPerRun = "nothing: one velocity map per run";
+
 const std::string kTwoSeTumbler =
     "twice the standard error of R_t/R (R_t_std / sqrt(kept passages) / R), plus for a tracer of the other series "
     "the paper's 4 % bound on the tracer-size effect";
@@ -598,14 +610,31 @@ void add_tumbler2d(std::vector<Claim>& out) {
                  "tumbler3d_flow_thickness_dt2", "", [](const Reference& ref) {
                    const Selection s =
                        select_runs({Kind::tumbler2d, 2, 2, "d_t/d = 2 and the 3 mm tracer", kMaxTracer, three_mm_series});
+                   return compare_each(ref, s, flow_thickness_in_d, kOneMapPerRun);
+                 }});
+  out.push_back({"tumbler2d-dt20-flow-thickness",
+                 "2D tumbler of record at d_t/d = 20 (either tracer series: the paper does not name it): flowing "
+                 "layer about 25 d thick at the middle",
+                 "tumbler2d_dt20_flow_thickness", "", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::tumbler2d, 20, 20, "d_t/d = 20"});
+                   return compare_each(ref, s, flow_thickness_in_d, kOneMapPerRun);
+                 }});
+  out.push_back({"tumbler2d-dt20-beads-below",
+                 "2D tumbler of record at d_t/d = 20 (either tracer series): about 6 small disks between the "
+                 "tracer's bottom and the flowing layer's, (thickness - depth - d_t/2)/d as it crosses the middle",
+                 "tumbler2d_dt20_beads_below", "", [](const Reference& ref) {
+                   const Selection s = select_runs({Kind::tumbler2d, 20, 20, "d_t/d = 20"});
                    return compare_each(ref, s, [](const Candidate& c) {
+                     const LayerGaps g = layer_gaps(c);
+                     if (g.crossings == 0)
+                       throw NotRun(c.run->name + ": its tracer never crosses the layer's middle after its convergence");
                      Point p;
-                     const nlohmann::json& js = c.run->summary;
-                     p.value = num(js.value("flowing_layer_thickness_d", nlohmann::json()));
-                     p.about["flowing_layer_thickness"] = js.value("flowing_layer_thickness", nlohmann::json());
+                     p.value = g.bottom;
+                     p.about["crossings"] = g.crossings;
+                     p.about["top_gap_d"] = g.top;
+                     add_two_se(p, g.standard_error, 1.0, "the bottom gap's spread over the crossings / sqrt(crossings)");
                      return p;
-                   }, "nothing: one map per run (the velocity map's depth where the velocity along the surface "
-                      "reverses, at the surface's middle: observables/tumbler_analysis.hpp)");
+                   }, "twice the standard error of the bottom gap over the tracer's crossings of the middle, in d");
                  }});
   out.push_back({"tumbler2d-reverse-onset-ratio",
                  "2D tumbler of record: the smallest d_t/d whose tracer flows touching the bottom of the flowing "
