@@ -551,7 +551,15 @@ Point flow_thickness_in_d(const Candidate& c) {
   p.about["flowing_layer_thickness"] = js.value("flowing_layer_thickness", nlohmann::json());
   return p;
 }
-const std::string kOneMapPerRun = "nothing: one velocity map per run";
+const std::string kOneMapPerRun =
+    "nothing: one velocity map per run (its depth where the velocity along the surface reverses, at the surface's "
+    "middle)";
+
+// A run whose tracer crosses the layer's middle after its convergence ("" when
+// it does, else why not): its place in the layer is measured on those crossings.
+std::string crosses_the_layer(const Candidate& c) {
+  return layer_gaps(c).crossings > 0 ? std::string() : "its tracer never crosses the layer's middle after its convergence";
+}
 
 const std::string kTwoSeTumbler =
     "twice the standard error of R_t/R (R_t_std / sqrt(kept passages) / R), plus for a tracer of the other series "
@@ -623,11 +631,10 @@ void add_tumbler2d(std::vector<Claim>& out) {
                  "2D tumbler of record at d_t/d = 20 (either tracer series): about 6 small disks between the "
                  "tracer's bottom and the flowing layer's, (thickness - depth - d_t/2)/d as it crosses the middle",
                  "tumbler2d_dt20_beads_below", "", [](const Reference& ref) {
-                   const Selection s = select_runs({Kind::tumbler2d, 20, 20, "d_t/d = 20"});
+                   const Selection s =
+                       select_runs({Kind::tumbler2d, 20, 20, "d_t/d = 20", kMaxTracer, crosses_the_layer});
                    return compare_each(ref, s, [](const Candidate& c) {
                      const LayerGaps g = layer_gaps(c);
-                     if (g.crossings == 0)
-                       throw NotRun(c.run->name + ": its tracer never crosses the layer's middle after its convergence");
                      Point p;
                      p.value = g.bottom;
                      p.about["crossings"] = g.crossings;
