@@ -2,12 +2,16 @@
 // the closed forms of the model: the normal spring-dashpot, a sticking and a
 // sliding tangential spring, the turn of a stored displacement into the
 // tangent plane, the torque, and the energy terms. Five lanes, so that a
-// vectorised loop also runs its remainder.
+// vectorised loop also runs its remainder. And the four-pair distance test
+// (select_contacts) against the one-pair loop it stands in for.
 #define BOOST_TEST_MODULE contact_batch
 #include <boost/test/unit_test.hpp>
 
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
 
 #include "contact/contact_batch.hpp"
 
@@ -140,4 +144,100 @@ BOOST_AUTO_TEST_CASE(collision_time_model_scales_with_the_effective_mass) {
     BOOST_TEST(b.force[1][k] == b.k[k] * 1e-4 + b.c[k] * 0.1 * k, boost::test_tools::tolerance(1e-12));
     BOOST_TEST(b.sliding[k] == 0.0);
   }
+}
+
+namespace {
+
+// Random beads, pairs and last-step overlaps for the distance test: about a
+// third of the pairs touch, some of the others touched at the last step,
+// and the pairs use every image code.
+template <int D>
+struct PairScene {
+  static constexpr int images = D == 2 ? 9 : 27;
+  std::vector<double> x, radius, shift, state;  // state: 5 doubles a pair, the overlap first
+  std::vector<std::uint32_t> pairs;
+  std::size_t count() const { return pairs.size() / 3; }
+  explicit PairScene(std::uint32_t beads, std::size_t npairs) {
+    std::mt19937_64 rng(12345 + D);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (std::uint32_t b = 0; b < beads; ++b) {
+      for (int c = 0; c < D; ++c) x.push_back(0.004 * u(rng));
+      radius.push_back(0.001 + 0.0005 * u(rng));
+    }
+    for (int g = 0; g < images; ++g)
+      for (int c = 0; c < D; ++c) shift.push_back(g == images / 2 ? 0.0 : 1e-4 * (u(rng) - 0.5));
+    for (std::size_t m = 0; m < npairs; ++m) {
+      const auto i = std::uint32_t(u(rng) * (beads - 1));
+      const auto j = i + 1 + std::uint32_t(u(rng) * (beads - 1 - i));
+      pairs.insert(pairs.end(), {i, std::min(j, beads - 1), std::uint32_t(u(rng) * images) % images});
+      const double ov = u(rng) < 0.3 ? 1e-6 : (u(rng) < 0.5 ? -1e-6 : 0.0);
+      state.insert(state.end(), {ov, 0.0, 0.0, 0.0, 0.0});
+    }
+  }
+  PairGeometry<D> geometry(std::uint32_t own_end) const {
+    return {pairs.data(), x.data(), radius.data(), shift.data(), state.data(), 5, own_end};
+  }
+};
+
+// The one-pair loop of the force loop (DemSystem::block_forces), as the
+// reference: pairs [q, to) into the batch from `count`, up to its capacity.
+template <int D>
+std::size_t select_one_by_one(ContactBatch<D, true>& b, std::uint32_t* bm, const PairGeometry<D>& g,
+                              std::size_t& q, std::size_t to, std::size_t count) {
+  for (; q < to && count < b.capacity; ++q) {
+    const std::uint32_t i = g.pairs[3 * q], j = g.pairs[3 * q + 1], image = g.pairs[3 * q + 2];
+    if (j >= g.own_end) continue;
+    double dx[D];
+    for (int c = 0; c < D; ++c) dx[c] = g.x[D * i + c] - (g.x[D * j + c] + g.shift[D * image + c]);
+    double r2 = dx[0] * dx[0] + dx[1] * dx[1];
+    if (D == 3) r2 += dx[2] * dx[2];
+    const double rsum = g.radius[i] + g.radius[j];
+    bm[count] = std::uint32_t(q);
+    for (int c = 0; c < D; ++c) b.n[c][count] = dx[c];
+    b.r2[count] = r2, b.rsum[count] = rsum;
+    count += (r2 < rsum * rsum) | (g.overlap[q * g.state_stride] > 0.0);
+  }
+  return count;
+}
+
+// Batch after batch over every pair, both ways, the same to the bit.
+template <int D>
+void check_select_contacts(std::uint32_t own_end) {
+  const PairScene<D> scene(60, 1001);  // not a multiple of four: the one-pair loop ends every batch
+  const auto g = scene.geometry(own_end);
+  ContactBatch<D, true> fast, slow;
+  std::uint32_t bm_fast[ContactBatch<D, true>::capacity], bm_slow[ContactBatch<D, true>::capacity];
+  std::size_t q_fast = 0, q_slow = 0, selected = 0, taken_four_at_a_time = 0;
+  while (q_slow < scene.count()) {
+    const std::size_t start = q_fast;
+    std::size_t n_fast = select_contacts(fast, bm_fast, g, q_fast, scene.count(), 0);
+    taken_four_at_a_time += q_fast - start;
+    n_fast = select_one_by_one(fast, bm_fast, g, q_fast, scene.count(), n_fast);
+    const std::size_t n_slow = select_one_by_one(slow, bm_slow, g, q_slow, scene.count(), 0);
+    BOOST_TEST_REQUIRE(n_fast == n_slow);
+    BOOST_TEST_REQUIRE(q_fast == q_slow);
+    for (std::size_t k = 0; k < n_slow; ++k) {
+      BOOST_TEST(bm_fast[k] == bm_slow[k]);
+      for (int c = 0; c < D; ++c) BOOST_TEST(fast.n[c][k] == slow.n[c][k]);
+      BOOST_TEST(fast.r2[k] == slow.r2[k]);
+      BOOST_TEST(fast.rsum[k] == slow.rsum[k]);
+    }
+    selected += n_slow;
+  }
+  BOOST_TEST(selected > scene.count() / 8);  // the scene has contacts, and leaves pairs out
+  BOOST_TEST(selected < scene.count());
+  if (taken_four_at_a_time == 0)
+    BOOST_TEST_MESSAGE("no AVX2 on this processor: select_contacts takes no pairs, the one-pair loop all");
+  else
+    BOOST_TEST(taken_four_at_a_time > scene.count() / 2);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(four_pair_distance_test_packs_the_batch_as_the_one_pair_loop) {
+  check_select_contacts<3>(std::uint32_t(-1));
+  check_select_contacts<2>(std::uint32_t(-1));
+  // pairs whose j another thread owns are left out
+  check_select_contacts<3>(40);
+  check_select_contacts<2>(40);
 }

@@ -1,7 +1,13 @@
 #include "contact/contact_batch.hpp"
 
+#include <array>
+#include <bit>
 #include <cmath>
 #include <utility>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace granseg {
 namespace {
@@ -132,5 +138,126 @@ GRANSEG_CLONES void evaluate_contacts(ContactBatch<2, false>& b, const ContactCo
 GRANSEG_CLONES void evaluate_contacts(ContactBatch<2, true>& b, const ContactConstants& cc) { evaluate(b, cc); }
 GRANSEG_CLONES void evaluate_contacts(ContactBatch<3, false>& b, const ContactConstants& cc) { evaluate(b, cc); }
 GRANSEG_CLONES void evaluate_contacts(ContactBatch<3, true>& b, const ContactConstants& cc) { evaluate(b, cc); }
+
+#if defined(__x86_64__)
+namespace {
+
+// For each 4-bit mask of selected lanes, the vpermd indices that move the
+// selected lanes first, in order: of four doubles (two 32-bit words a
+// lane) and of four 32-bit words.
+struct PackTable {
+  alignas(32) std::int32_t doubles[16][8];
+  alignas(32) std::int32_t words[16][8];
+  int count[16];
+  constexpr PackTable() : doubles{}, words{}, count{} {
+    for (int m = 0; m < 16; ++m) {
+      int n = 0;
+      for (int lane = 0; lane < 4; ++lane)
+        if (m >> lane & 1) {
+          doubles[m][2 * n] = 2 * lane, doubles[m][2 * n + 1] = 2 * lane + 1;
+          words[m][n] = lane;
+          ++n;
+        }
+      count[m] = n;
+    }
+  }
+};
+constexpr PackTable pack_table;
+
+// The D coordinates at p, in the low lanes of a vector (3D: the fourth lane
+// is zero and nothing past the third coordinate is read).
+template <int D>
+[[gnu::target("avx2"), gnu::always_inline]] inline __m256d load_coordinates(const double* p) {
+  if constexpr (D == 3)
+    return _mm256_maskload_pd(p, _mm256_setr_epi64x(-1, -1, -1, 0));
+  else
+    return _mm256_zextpd128_pd256(_mm_loadu_pd(p));
+}
+
+// The lanes of v that `pack` selects, first.
+[[gnu::target("avx2"), gnu::always_inline]] inline __m256d packed(__m256d v, __m256i pack) {
+  return _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), pack));
+}
+
+template <int D, bool Friction>
+[[gnu::target("avx2")]] std::size_t select_contacts_avx2(ContactBatch<D, Friction>& b, std::uint32_t* bm,
+                                                         const PairGeometry<D>& g, std::size_t& q_io,
+                                                         std::size_t to, std::size_t count) {
+  constexpr std::size_t capacity = ContactBatch<D, Friction>::capacity;
+  const std::size_t stride = g.state_stride;
+  const __m256d zero = _mm256_setzero_pd();
+  std::size_t q = q_io;
+  for (; q + 4 <= to && count + 4 <= capacity; q += 4) {
+    const std::uint32_t* w = g.pairs + 3 * q;
+    __m256d dx[4];
+    double rsum[4];
+    int own = 0;
+#pragma GCC unroll 4
+    for (int k = 0; k < 4; ++k) {
+      const std::uint32_t i = w[3 * k], j = w[3 * k + 1], image = w[3 * k + 2];
+      const __m256d xi = load_coordinates<D>(g.x + std::size_t(D) * i);
+      const __m256d xj = load_coordinates<D>(g.x + std::size_t(D) * j);
+      const __m256d s = load_coordinates<D>(g.shift + std::size_t(D) * image);
+      dx[k] = _mm256_sub_pd(xi, _mm256_add_pd(xj, s));
+      rsum[k] = g.radius[i] + g.radius[j];
+      own |= int(j < g.own_end) << k;
+    }
+    // Rows (x, y, z) of the four pairs into columns X, Y, Z of four lanes.
+    const __m256d t0 = _mm256_unpacklo_pd(dx[0], dx[1]), t1 = _mm256_unpackhi_pd(dx[0], dx[1]);
+    const __m256d t2 = _mm256_unpacklo_pd(dx[2], dx[3]), t3 = _mm256_unpackhi_pd(dx[2], dx[3]);
+    __m256d col[3];
+    col[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+    col[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+    col[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+    __m256d r2 = _mm256_add_pd(_mm256_mul_pd(col[0], col[0]), _mm256_mul_pd(col[1], col[1]));
+    if constexpr (D == 3) r2 = _mm256_add_pd(r2, _mm256_mul_pd(col[2], col[2]));
+    const __m256d rs = _mm256_setr_pd(rsum[0], rsum[1], rsum[2], rsum[3]);
+    const double* ov = g.overlap + q * stride;
+    const __m256d overlap = _mm256_setr_pd(ov[0], ov[stride], ov[2 * stride], ov[3 * stride]);
+    const __m256d keep = _mm256_or_pd(_mm256_cmp_pd(r2, _mm256_mul_pd(rs, rs), _CMP_LT_OQ),
+                                      _mm256_cmp_pd(overlap, zero, _CMP_GT_OQ));
+    const int m = _mm256_movemask_pd(keep) & own;
+    const __m256i pack = _mm256_load_si256(reinterpret_cast<const __m256i*>(pack_table.doubles[m]));
+    for (int c = 0; c < D; ++c) _mm256_storeu_pd(b.n[c] + count, packed(col[c], pack));
+    _mm256_storeu_pd(b.r2 + count, packed(r2, pack));
+    _mm256_storeu_pd(b.rsum + count, packed(rs, pack));
+    const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(int(q)), _mm256_setr_epi32(0, 1, 2, 3, 0, 0, 0, 0));
+    const __m256i words = _mm256_load_si256(reinterpret_cast<const __m256i*>(pack_table.words[m]));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(bm + count),
+                     _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(index, words)));
+    count += std::size_t(pack_table.count[m]);
+  }
+  q_io = q;
+  return count;
+}
+
+bool has_avx2() {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+}
+
+}  // namespace
+#endif
+
+template <int D, bool Friction>
+std::size_t select_contacts(ContactBatch<D, Friction>& b, std::uint32_t* bm, const PairGeometry<D>& g,
+                            std::size_t& q, std::size_t to, std::size_t count) {
+#if defined(__x86_64__)
+  if (has_avx2()) return select_contacts_avx2(b, bm, g, q, to, count);
+#endif
+  return count;
+}
+
+template std::size_t select_contacts(ContactBatch<2, false>&, std::uint32_t*, const PairGeometry<2>&, std::size_t&,
+                                     std::size_t, std::size_t);
+template std::size_t select_contacts(ContactBatch<2, true>&, std::uint32_t*, const PairGeometry<2>&, std::size_t&,
+                                     std::size_t, std::size_t);
+template std::size_t select_contacts(ContactBatch<3, false>&, std::uint32_t*, const PairGeometry<3>&, std::size_t&,
+                                     std::size_t, std::size_t);
+template std::size_t select_contacts(ContactBatch<3, true>&, std::uint32_t*, const PairGeometry<3>&, std::size_t&,
+                                     std::size_t, std::size_t);
 
 }  // namespace granseg

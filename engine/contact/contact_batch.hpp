@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 #include "contact/contact_law.hpp"
 
@@ -62,6 +63,34 @@ struct ContactConstants {
   double friction;         // mu
   double dt;
 };
+
+// The force loop's distance test over a run of consecutive listed pairs,
+// four at a time: the separations x_i - (x_j + shift) and their squares,
+// the sums of the radii, and which pairs touch or touched at the last step
+// (overlap > 0), packed into the batch from `count` on as the one-pair
+// loop of the force loop packs them, the same values to the bit (the same
+// operations in the same order). Pairs whose j is at or above own_end are
+// left out, as that loop leaves them.
+template <int D>
+struct PairGeometry {
+  const std::uint32_t* pairs;  // (i, j, image) for each pair, i < j
+  const double* x;             // D coordinates a bead
+  const double* radius;
+  const double* shift;         // D coordinates an image code
+  const double* overlap;       // last step's overlap of pair m at overlap[m * state_stride]
+  std::size_t state_stride;
+  std::uint32_t own_end;
+};
+
+// Takes pairs q, q+1, ... in groups of four while a group fits before `to`
+// and in the batch's capacity; returns the new count and leaves q at the
+// first pair not taken, for the one-pair loop to go on from. It needs AVX2
+// (and takes nothing on a processor without it); the shuffles that pack
+// the selected lanes have no SSE2 equivalent worth having. Measured in
+// README.md's benchmarks (bench/HISTORY.md, 2026-12-22).
+template <int D, bool Friction>
+std::size_t select_contacts(ContactBatch<D, Friction>& b, std::uint32_t* bm, const PairGeometry<D>& g,
+                            std::size_t& q, std::size_t to, std::size_t count);
 
 void evaluate_contacts(ContactBatch<2, false>& b, const ContactConstants& cc);
 void evaluate_contacts(ContactBatch<2, true>& b, const ContactConstants& cc);

@@ -796,8 +796,22 @@ class DemSystem {
       f[i] += fi;
       if constexpr (Friction) torque[i] += ti;
     };
+    // The distance test four pairs at a time where the pairs are
+    // consecutive (contact/contact_batch.hpp), the loop below taking the
+    // rest; both pack the same batch.
+    static_assert(sizeof(typename Block::Pair) == 3 * sizeof(std::uint32_t) && sizeof(Vec) == D * sizeof(double) &&
+                  sizeof(State) % sizeof(double) == 0);
+    constexpr bool consecutive = std::is_base_of_v<PairRange, Select>;
+    const PairGeometry<D> geometry{reinterpret_cast<const std::uint32_t*>(listed),
+                                   reinterpret_cast<const double*>(x),
+                                   radius,
+                                   shift[0].data(),
+                                   state ? &state->overlap : nullptr,
+                                   sizeof(State) / sizeof(double),
+                                   Select::skips_boundary ? std::uint32_t(own_end) : std::uint32_t(-1)};
     for (std::size_t q = from; q < to;) {
       std::size_t count = 0;
+      if constexpr (consecutive) count = select_contacts(b, bm, geometry, q, to, count);
       for (; q < to && count < capacity; ++q) {
         const std::size_t m = select[q];
         const auto pr = listed[m];
