@@ -7,6 +7,7 @@
 #define BOOST_TEST_MODULE contact_batch
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -148,9 +149,11 @@ BOOST_AUTO_TEST_CASE(collision_time_model_scales_with_the_effective_mass) {
 
 namespace {
 
-// Random beads, pairs and last-step overlaps for the distance test: about a
-// third of the pairs touch, some of the others touched at the last step,
-// and the pairs use every image code.
+// Random beads, pairs and last-step overlaps for the distance test: the
+// beads are crowded, so that many pairs touch and many do not; 30 % of
+// the pairs touched at the last step (overlap > 0), the others have a zero
+// or negative overlap; the pairs use every image code. 60 % of the 3D
+// pairs and 77 % of the 2D ones are selected.
 template <int D>
 struct PairScene {
   static constexpr int images = D == 2 ? 9 : 27;
@@ -190,7 +193,7 @@ std::size_t select_one_by_one(ContactBatch<D, true>& b, std::uint32_t* bm, const
     double dx[D];
     for (int c = 0; c < D; ++c) dx[c] = g.x[D * i + c] - (g.x[D * j + c] + g.shift[D * image + c]);
     double r2 = dx[0] * dx[0] + dx[1] * dx[1];
-    if (D == 3) r2 += dx[2] * dx[2];
+    if constexpr (D == 3) r2 += dx[2] * dx[2];
     const double rsum = g.radius[i] + g.radius[j];
     bm[count] = std::uint32_t(q);
     for (int c = 0; c < D; ++c) b.n[c][count] = dx[c];
@@ -224,6 +227,7 @@ void check_select_contacts(std::uint32_t own_end) {
     }
     selected += n_slow;
   }
+  BOOST_TEST_MESSAGE(D << "D, own_end " << own_end << ": " << selected << " of " << scene.count() << " pairs selected");
   BOOST_TEST(selected > scene.count() / 8);  // the scene has contacts, and leaves pairs out
   BOOST_TEST(selected < scene.count());
   if (taken_four_at_a_time == 0)

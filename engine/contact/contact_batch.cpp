@@ -1,8 +1,7 @@
 #include "contact/contact_batch.hpp"
 
-#include <array>
-#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <utility>
 
 #if defined(__x86_64__)

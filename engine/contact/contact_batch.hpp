@@ -79,15 +79,16 @@ struct PairGeometry {
   const double* shift;         // D coordinates an image code
   const double* overlap;       // last step's overlap of pair m at overlap[m * state_stride]
   std::size_t state_stride;
-  std::uint32_t own_end;
+  std::uint32_t own_end;        // std::uint32_t(-1): every pair is taken
 };
 
 // Takes pairs q, q+1, ... in groups of four while a group fits before `to`
 // and in the batch's capacity; returns the new count and leaves q at the
 // first pair not taken, for the one-pair loop to go on from. It needs AVX2
 // (and takes nothing on a processor without it); the shuffles that pack
-// the selected lanes have no SSE2 equivalent worth having. Measured in
-// README.md's benchmarks (bench/HISTORY.md, 2026-12-22).
+// the selected lanes have no SSE2 equivalent worth having. It made the
+// thin incline's whole process 0.93x the time (bench/HISTORY.md,
+// 2026-12-22).
 template <int D, bool Friction>
 std::size_t select_contacts(ContactBatch<D, Friction>& b, std::uint32_t* bm, const PairGeometry<D>& g,
                             std::size_t& q, std::size_t to, std::size_t count);
