@@ -745,7 +745,8 @@ class DemSystem {
   // In batches of up to Batch::capacity pairs that touch or touched at the
   // last step (about half of a dense bed's listed pairs are only within the
   // skin), four passes: the distance test, which writes the separations
-  // into the batch; the gather of the contacts' masses, state and
+  // into the batch (four pairs at a time with AVX2, select_contacts in
+  // contact/contact_batch.hpp, where the pairs are consecutive); the gather of the contacts' masses, state and
   // velocities; the contact law over the whole batch, square roots and
   // divisions included (contact/contact_batch.hpp, vectorised across
   // contacts); and the scatter of forces and state, in pair order, with the
