@@ -2,7 +2,7 @@
 //   granseg run SCENE.toml --out DIR [--set key=value ...] [--overwrite] [--resume]
 //   granseg prepare SCENE.toml --data FILE.data [--set key=value ...]
 //   granseg tile FILE.data --times NX NY --out BIG.data
-//   granseg bench incline3d-thin|tumbler2d|tumbler3d|edmd-hs[-rough]|fill-incline3d|fill-tumbler2d [--out DIR] [--steps N]
+//   granseg bench incline3d-thin|tumbler2d|tumbler3d|edmd-hs[-rough]|fill-incline3d|fill-tumbler2d|core-latency [--out DIR] [--steps N]
 //   granseg pack --dim 2|3 --beads N [--fraction PHI | --jam] --out FILE.vtp [--data FILE.data]
 //   granseg record RUN_DIR --name NAME [--into DIR]
 //   granseg peek RUN_DIR --out DIR (the results so far of a run in progress)
@@ -31,6 +31,7 @@
 
 #include "compacity_command.hpp"
 #include "record_command.hpp"
+#include "core_latency.hpp"
 #include "event/edmd_bench.hpp"
 #include "pack_command.hpp"
 #include "sweep_command.hpp"
@@ -512,6 +513,17 @@ int bench_command(const std::string& name, const std::string& out_dir, std::uint
   fs::create_directories(out_dir);
   if (name == "fill-incline3d") return bench_fill_incline(out_dir);
   if (name == "fill-tumbler2d") return bench_fill_tumbler(out_dir);
+  if (name == "core-latency") {  // a fixed length: 5 rounds of 10^6 round trips, about 2 s here
+    const CoreLatency r = measure_core_latency(1000000, 5);
+    write_bench(out_dir, name, 2,
+                {{"processors", {r.first_cpu, r.second_cpu}},
+                 {"round_trips", r.round_trips},
+                 {"rounds", r.rounds},
+                 {"one_way_ns", r.one_way_ns_median},
+                 {"one_way_ns_least", r.one_way_ns_min},
+                 {"one_way_ns_greatest", r.one_way_ns_max}});
+    return 0;
+  }
   if (name == "edmd-hs" || name == "edmd-hs-rough") {
     // edmd-hs-rough: the same spheres with spin and Walton's rule (every contact sticking).
     const EdmdBenchResult r = bench_edmd_hs(steps, name == "edmd-hs-rough");
@@ -529,7 +541,7 @@ int bench_command(const std::string& name, const std::string& out_dir, std::uint
   if (!fs::exists(scene_path))
     throw InputError(scene_path.string(), "",
                      "no such benchmark '" + name +
-                         "' (known: edmd-hs, edmd-hs-rough, fill-incline3d, fill-tumbler2d and the scene files of experiments/bench/)");
+                         "' (known: core-latency, edmd-hs, edmd-hs-rough, fill-incline3d, fill-tumbler2d and the scene files of experiments/bench/)");
   SceneDescription scene = load_scene(scene_path.string(), {});
   scene.run.threads = threads;
   if (scene.type == SceneType::tumbler) {
@@ -632,8 +644,8 @@ int main(int argc, char** argv) {
   auto* bench = app.add_subcommand("bench", "time a benchmark case");
   bench->add_option("case", bench_name,
                     "benchmark: edmd-hs (edmd-hs-rough: with Walton friction and spin), fill-incline3d or "
-                    "fill-tumbler2d (hybrid against DEM fill), or a scene of "
-                    "experiments/bench/ (incline3d-thin, incline3d-scale, tumbler2d, ...)")
+                    "fill-tumbler2d (hybrid against DEM fill), core-latency (a cache line between two cores), or a "
+                    "scene of experiments/bench/ (incline3d-thin, incline3d-scale, tumbler2d, ...)")
       ->required();
   bench->add_option("--out", bench_out, "where the settled state and the figures go");
   bench->add_option("--steps", bench_steps, "timed steps (edmd-hs: timed collisions, use ~5e6)");

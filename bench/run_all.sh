@@ -13,13 +13,15 @@
 #     two threads over one, the 70,416-bead bed over the thin one, granseg
 #     over LAMMPS gran/hooke/history on the same data file);
 # (c) the thin incline with 2 threads: CASE-granseg-2threads.json, with each
-#     thread's time in the parts of the step;
+#     thread's time in the parts of the step; and how long a cache line
+#     takes from one core to the other (core-latency-granseg-2threads.json);
 # (d) LAMMPS on the two constant-stiffness inclines (thin, ~7,800 beads;
 #     scale, ~70,000): CASE-lammps.json, and CASE.json with both and the
 #     ratio of these single runs (the target is (b)'s);
 # (e) results/bench/summary.json: the targets' ratios with their pairs'
-#     least and greatest, the machine (processor family, model and SIMD
-#     extensions: the contact law has an AVX-512F clone) and the revision,
+#     least and greatest, the machine (processor family, model, SIMD
+#     extensions: the contact law has an AVX-512F clone; the core-to-core
+#     latency) and the revision,
 #     and the projected wall time of the paper's thin 3D incline curve
 #     (nath3d) on this machine.
 # Peak memory: granseg reports its own (getrusage); LAMMPS's is read with GNU
@@ -161,6 +163,16 @@ fi
 echo "== (c) granseg, two threads: incline3d-thin (its thread phases)"
 granseg bench incline3d-thin --out "$out" --steps "$steps" --threads 2
 
+# How long a cache line takes between the two cores: a two-thread step
+# exchanges the lines of the beads on either side of its threads' cut and
+# the forces spilled across it, so this bounds what a second thread gives.
+core_latency=null
+if (($(nproc) >= 2)); then
+  echo "-- core-latency (a cache line between two cores, one way)"
+  granseg bench core-latency --out "$out"
+  core_latency=$(json_num "$out/core-latency-granseg-2threads.json" one_way_ns)
+fi
+
 echo "== (d) LAMMPS on the same beds, $nprocs proc(s) (its peak memory)"
 revision=$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
 if [[ $revision != unknown && -n $(git status --porcelain --untracked-files=no 2>/dev/null) ]]; then
@@ -172,9 +184,9 @@ cpuinfo() { awk -F': *' -v k="$1" '$1 ~ "^" k "[ \t]*$" { print $2; exit }' /pro
 # law ran (the same machine has been moved between hosts with and without
 # AVX-512F).
 simd=$(cpuinfo flags | tr ' ' '\n' | grep -x -e sse4_2 -e avx -e avx2 -e fma -e avx512f | tr '\n' ' ' | sed 's/ $//')
-machine=$(printf '{"uname": %s, "nproc": %s, "cpu_model": %s, "cpu_family": %s, "cpu_model_number": %s, "simd": %s}' \
+machine=$(printf '{"uname": %s, "nproc": %s, "cpu_model": %s, "cpu_family": %s, "cpu_model_number": %s, "simd": %s, "core_to_core_one_way_ns": %s}' \
   "$(json_str "$(uname -a)")" "$(nproc)" "$(json_str "$(cpuinfo 'model name')")" "$(json_str "$(cpuinfo 'cpu family')")" \
-  "$(json_str "$(cpuinfo model)")" "$(json_str "$simd")")
+  "$(json_str "$(cpuinfo model)")" "$(json_str "$simd")" "${core_latency:-null}")
 for c in $lammps_cases; do
   gs_json="$out/$c-granseg.json" data="$out/$c.data" lmp_json="$out/$c-lammps.json"
   [[ -r "$gs_json" && -r "$data" ]] || { echo "run_all.sh: no $gs_json or $data (is $c in BENCH_CASES?)" >&2; continue; }
