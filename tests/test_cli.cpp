@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
@@ -31,16 +32,18 @@ struct WorkFolder {
   ~WorkFolder() { fs::remove_all(work); }
 };
 
-Result granseg(const std::string& args) {
+// A shell command line ending in a granseg command, and what it printed.
+Result shell(const std::string& command) {
   fs::create_directories(work);
   const fs::path log = work / "output.txt";
-  const std::string cmd = std::string(GRANSEG_BINARY) + " " + args + " >" + log.string() + " 2>&1";
+  const std::string cmd = command + " >" + log.string() + " 2>&1";
   const int raw = std::system(cmd.c_str());
   std::ifstream in(log);
   std::stringstream ss;
   ss << in.rdbuf();
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
 }
+Result granseg(const std::string& args) { return shell(std::string(GRANSEG_BINARY) + " " + args); }
 
 fs::path write_file(const std::string& name, const std::string& text) {
   fs::create_directories(work);
@@ -563,4 +566,28 @@ BOOST_AUTO_TEST_CASE(pack_refuses_bad_options) {
   BOOST_TEST(r.status == 1, r.output);
   BOOST_TEST(r.output.find("below the target") != std::string::npos, r.output);
   BOOST_TEST(!fs::exists(vtp));
+}
+
+// bench/run_all.sh reads one_way_ns into summary.json's machine: on two
+// processors the case measures, and confined to one (taskset) it refuses
+// with the reason.
+BOOST_AUTO_TEST_CASE(core_latency_measures_two_processors_and_refuses_one) {
+  const fs::path out = work / "core-latency";
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  BOOST_TEST_REQUIRE(sched_getaffinity(0, sizeof allowed, &allowed) == 0);
+  if (CPU_COUNT(&allowed) >= 2) {
+    const auto two = granseg("bench core-latency --out " + out.string());
+    BOOST_TEST_REQUIRE(two.status == 0, two.output);
+    const auto js = nlohmann::json::parse(std::ifstream(out / "core-latency-granseg-2threads.json"));
+    const double ns = js.at("one_way_ns");
+    BOOST_TEST((std::isfinite(ns) && ns > 0.0 && ns < 1e6), "one_way_ns " << ns);
+    BOOST_TEST(js.at("one_way_ns_least").get<double>() <= ns);
+    BOOST_TEST(js.at("one_way_ns_greatest").get<double>() >= ns);
+    BOOST_TEST_REQUIRE(js.at("processors").size() == 2u);
+    BOOST_TEST(js.at("processors")[0] != js.at("processors")[1]);
+  }
+  const auto one = shell("taskset -c 0 " + std::string(GRANSEG_BINARY) + " bench core-latency --out " + out.string());
+  BOOST_TEST(one.status == 1, one.output);
+  BOOST_TEST(one.output.find("needs two processors") != std::string::npos, one.output);
 }
