@@ -300,33 +300,63 @@ class PairList {
   void build_small_pairs(const Particles<D>& p, const Box<D>& box, std::size_t begin, std::size_t end,
                          PairArray& out) const {
     constexpr int nstencil = D == 2 ? 9 : 27;
+    // The cell-index offsets of the 3^D neighbours of a cell that has them
+    // all inside the grid, unwrapped (most cells): cell_index strides.
+    std::array<std::ptrdiff_t, nstencil> interior_offset;
+    for (int s = 0; s < nstencil; ++s) {
+      std::ptrdiff_t offset = 0, stride = 1;
+      for (int k = 0, rest = s; k < D; ++k, rest /= 3) {
+        offset += (rest % 3 - 1) * stride;
+        stride *= ncell_[k];
+      }
+      interior_offset[s] = offset;
+    }
+    const std::uint32_t unshifted = ImageShifts<D>::code(std::array<int, D>{});
     for (std::size_t i = begin; i < end; ++i) {
       if (is_large_[i]) continue;
       const std::size_t first = out.size();
-      std::array<int, D> ci;
-      for (int k = 0; k < D; ++k) ci[k] = cell_coord(p.x[i], k);
-      for (int s = 0; s < nstencil; ++s) {
-        std::array<int, D> cj, wrap{};
-        bool inside = true;
-        int rest = s;
-        for (int k = 0; k < D; ++k) {
-          cj[k] = ci[k] + rest % 3 - 1;
-          rest /= 3;
-          if (cj[k] < 0 || cj[k] >= ncell_[k]) {
-            if (!box.periodic[k]) { inside = false; break; }
-            wrap[k] = cj[k] < 0 ? -1 : 1;  // j's image lies one period below/above
-            cj[k] -= wrap[k] * ncell_[k];
-          }
-        }
-        if (!inside) continue;
-        const std::size_t c = cell_index(cj);
-        const std::uint32_t image = ImageShifts<D>::code(wrap);
-        for (std::uint32_t m = cell_start_[c]; m < cell_start_[c + 1]; ++m) {
-          const std::uint32_t j = cell_members_[m];
-          if (j <= i || !listable(p, i, j)) continue;
-          const Vec dx = p.x[i] - (p.x[j] + images.shift[image]);
-          const double cut = p.radius[i] + p.radius[j] + skin;
+      const bool wall_i = p.is_wall(i);
+      const Vec xi = p.x[i];
+      const double ri = p.radius[i];
+      // The j > i of cell c, its image `image`: a cell's members are in
+      // ascending order (build_grid), so they are walked from the last down
+      // to the first at or below i; the sort below puts bead i's pairs back
+      // in order of j.
+      const auto scan = [&](std::size_t c, std::uint32_t image) {
+        const Vec shift = images.shift[image];
+        const std::uint32_t* const first_member = cell_members_.data() + cell_start_[c];
+        for (const std::uint32_t* m = cell_members_.data() + cell_start_[c + 1]; m > first_member && m[-1] > i;) {
+          const std::uint32_t j = *--m;
+          if (wall_i && p.is_wall(j)) continue;  // listable()
+          const Vec dx = xi - (p.x[j] + shift);
+          const double cut = ri + p.radius[j] + skin;
           if (dx.squaredNorm() < cut * cut) out.push_back({static_cast<std::uint32_t>(i), j, image});
+        }
+      };
+      std::array<int, D> ci;
+      bool interior = true;
+      for (int k = 0; k < D; ++k) {
+        ci[k] = cell_coord(xi, k);
+        interior = interior && ci[k] >= 1 && ci[k] <= ncell_[k] - 2;
+      }
+      if (interior) {
+        const std::ptrdiff_t c = std::ptrdiff_t(cell_index(ci));
+        for (int s = 0; s < nstencil; ++s) scan(std::size_t(c + interior_offset[s]), unshifted);
+      } else {
+        for (int s = 0; s < nstencil; ++s) {
+          std::array<int, D> cj, wrap{};
+          bool inside = true;
+          int rest = s;
+          for (int k = 0; k < D; ++k) {
+            cj[k] = ci[k] + rest % 3 - 1;
+            rest /= 3;
+            if (cj[k] < 0 || cj[k] >= ncell_[k]) {
+              if (!box.periodic[k]) { inside = false; break; }
+              wrap[k] = cj[k] < 0 ? -1 : 1;  // j's image lies one period below/above
+              cj[k] -= wrap[k] * ncell_[k];
+            }
+          }
+          if (inside) scan(cell_index(cj), ImageShifts<D>::code(wrap));
         }
       }
       std::sort(out.begin() + first, out.end(), [](const auto& a, const auto& b) { return a.j < b.j; });
