@@ -581,6 +581,13 @@ int main(int argc, char** argv) {
   // 5,000. A fixed threshold keeps every block above 1 MiB mmapped and
   // returned on free.
   mallopt(M_MMAP_THRESHOLD, 1 << 20);
+  // The blocks below that (a 2D bed's list and histories, the bead arrays a
+  // reorder permutes) live in the heap, and glibc gives its free top back to
+  // the system past 128 KiB: the next build faulted every page in again.
+  // Kept up to 64 MiB instead, the 8,304-disk tumbler's builds took 0.21
+  // s of 5,000 steps against 0.42 s (peak RSS 11.5 against 11.7-11.9 MB);
+  // the thin incline's 0.074 against 0.090 s.
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
   CLI::App app{"granseg: soft-sphere DEM for size segregation in dry granular flows"};
   app.require_subcommand(1);
 
