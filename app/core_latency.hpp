@@ -3,8 +3,8 @@
 // between them. Two threads of a step exchange the beads on either side of
 // their ranges' cut and the forces spilled across it every step
 // (DemSystem::step), so this figure bounds what a second thread can give: on
-// the host of 2026-12-22 it was 150-200 ns one way (no L3 shared between the
-// cores), and bench/run_all.sh records it with the machine.
+// the host of 2026-12-22 the same two processors measured 60-263 ns one way
+// from one hour to the next, and bench/run_all.sh records it with the machine.
 #pragma once
 
 #include <cstdint>
