@@ -291,3 +291,53 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(systems_run_from_the_threads_of_a_callers_parallel
     BOOST_TEST(worst == 0.0);
   }
 }
+
+BOOST_AUTO_TEST_CASE_TEMPLATE(advance_is_bitwise_the_steps_one_at_a_time, T, Dims) {
+  constexpr int D = T::value;
+  // advance(n) does each step's second half kick and the next step's half
+  // kick and drift in one pass over the beads; the state it ends in must be
+  // bitwise that of n calls to step(), on one thread and on two, across
+  // list rebuilds (a thin skin), reorders and beads freezing on the sticky
+  // plane under gravity (the incline's bottom).
+  for (int threads : {1, 2}) {
+    auto stepped = periodic_gas<D>(41, 0.01);
+    auto advanced = periodic_gas<D>(41, 0.01);
+    for (auto* sys : {&stepped, &advanced}) {
+      sys->threads = threads;
+      sys->sticky_plane = true;
+      sys->sort_every_builds = 5;
+      sys->gravity[Dim<D>::vertical] = -9.81;
+      sys->reset();
+    }
+    const std::uint64_t chunks[] = {1, 2, 7, 256, 1734};  // 2,000 steps
+    std::uint64_t total = 0;
+    for (std::uint64_t n : chunks) {
+      advanced.advance(n);
+      for (std::uint64_t k = 0; k < n; ++k) stepped.step();
+      total += n;
+      BOOST_TEST_REQUIRE(advanced.steps == total);
+    }
+    std::size_t frozen = 0;
+    bool same = stepped.p.size() == advanced.p.size();
+    for (std::size_t i = 0; same && i < stepped.p.size(); ++i) {
+      same = stepped.p.id[i] == advanced.p.id[i] && stepped.p.x[i] == advanced.p.x[i] &&
+             stepped.p.v[i] == advanced.p.v[i] && stepped.p.w[i] == advanced.p.w[i] &&
+             stepped.p.f[i] == advanced.p.f[i] && stepped.p.image[i] == advanced.p.image[i];
+      frozen += advanced.p.type[i] == BeadType::wall;
+    }
+    BOOST_TEST(same, "threads " << threads);
+    const auto a = stepped.energy_dissipated(), b = advanced.energy_dissipated();
+    BOOST_TEST(a.normal_damping == b.normal_damping);
+    BOOST_TEST(a.friction == b.friction);
+    BOOST_TEST(a.frozen == b.frozen);
+    BOOST_TEST(stepped.rebuilds() == advanced.rebuilds());
+    BOOST_TEST(stepped.reorders == advanced.reorders);
+    // What the test must exercise: rebuilds, reorders, freezing.
+    BOOST_TEST(advanced.rebuilds() > 20u);
+    BOOST_TEST(advanced.reorders > 2u);
+    BOOST_TEST(frozen > 0u);
+    BOOST_TEST(b.frozen > 0.0);
+    BOOST_TEST_MESSAGE("D=" << D << " threads " << threads << ": " << advanced.rebuilds() << " rebuilds, "
+                            << advanced.reorders << " reorders, " << frozen << " beads frozen");
+  }
+}

@@ -186,26 +186,50 @@ class DemSystem {
   // contacts, no longer sits at the barrier while the other integrates.
   // Each thread takes its own pairs before its boundary ones on every
   // step, so both ways give the same sums.
-  void step() {
+  void step() { take_step(false); }
+
+  // `n` steps with nothing read or changed between them: bitwise the same
+  // as n calls to step(). With static walls, each step but the last ends
+  // with the next step's half kick and drift in the same pass over the
+  // beads as its own second half kick (kick_drift_ahead), one pass over
+  // the bead arrays a step instead of two.
+  void advance(std::uint64_t n) {
+    for (std::uint64_t k = 0; k < n; ++k) take_step(k + 1 < n);
+  }
+
+ private:
+  // One step; with `drift_next`, its second half kick followed, bead by
+  // bead, by the next step's half kick and drift, which that step then
+  // skips (drifted_ahead_). The state is a step's end only once a step
+  // without it has been taken: advance() ends with one.
+  void take_step(bool drift_next) {
+    if constexpr (Walls::moves) drift_next = false;  // the wall beads' half kicks need each step's angle
     const int T = step_threads();
     if (sums_.size() < std::size_t(T)) sums_.resize(T);
     if (time_phases && phases_.size() < std::size_t(T)) phases_.resize(T);
     const Rotation rot = rotation();
-    const bool overlap = T > 1 && overlap_phases && prediction_current() && !prediction_.rebuild && forces_prepared(T);
-    const bool predict = T > 1 && !Walls::moves;  // moving walls: no prediction, every step waits
+    // Drifted by the last step's pass: its thread sums are in ahead_, and
+    // the step goes straight to the barrier before the rebuild decision. The thread count is the last step's: step_threads()
+    // reads the list, which changes only in a rebuild, after the drift.
+    const bool drifted = drifted_ahead_;
+    drifted_ahead_ = false;
+    if (drift_next && ahead_.size() < std::size_t(T)) ahead_.resize(T);
+    const bool overlap =
+        !drifted && T > 1 && overlap_phases && prediction_current() && !prediction_.rebuild && forces_prepared(T);
+    const bool predict = T > 1 && !Walls::moves && !drift_next;  // moving walls: no prediction, every step waits
     drifted_.n.store(0, std::memory_order_relaxed);
     bool mispredicted = false;
 #pragma omp parallel num_threads(T) if (T > 1)
     {
       const int t = T > 1 ? omp_get_thread_num() : 0;
       ThreadSums& mine = sums_[t];
-      mine = {};
+      mine = drifted ? ahead_[t] : ThreadSums{};
       PhaseClock clock(time_phases);
       StepPhases lapped;  // on the thread's stack: its laps share no cache line with another thread's
       // Read before the barrier, as the single below changes it: every
       // thread must take the same branch.
       const bool prepared = forces_prepared(T);
-      kick_drift(t, T, rot, mine);
+      if (!drifted) kick_drift(t, T, rot, mine);
       clock.lap(lapped.integrate);
       if (overlap) {
         drifted_.n.fetch_add(1, std::memory_order_release);
@@ -220,6 +244,9 @@ class DemSystem {
         boundary_pair_forces(t, true);
         clock.lap(lapped.forces);
       } else {
+        // Also when drifted: every thread must have read `prepared` and
+        // set its sums before the single below changes the one and the
+        // others read the other.
 #pragma omp barrier
         clock.lap(lapped.wait_positions);
         bool need_rebuild = false;
@@ -244,7 +271,10 @@ class DemSystem {
 #pragma omp single
         finish_forces(T, true);
       }
-      kick(t, T, rot, mine, predict);
+      if (drift_next)
+        kick_drift_ahead(t, T, ahead_[t] = {});
+      else
+        kick(t, T, rot, mine, predict);
       clock.lap(lapped.finish);
       if (time_phases) phases_[t] += lapped;
     }
@@ -255,6 +285,7 @@ class DemSystem {
       throw std::logic_error("DemSystem::step: a bead moved past the skin on a step predicted to need no list "
                              "rebuild; positions or velocities were changed between steps without reset()");
     overlapped_steps += overlap;
+    drifted_ahead_ = drift_next;
     prediction_ = {predict, steps + 1, false, dt, gravity, pairs.skin, sticky_plane};
     for (int k = 0; k < T; ++k) prediction_.rebuild = prediction_.rebuild || sums_[k].rebuild_next;
     if constexpr (Walls::moves) {
@@ -266,6 +297,8 @@ class DemSystem {
     ++steps;
     time += dt;
   }
+
+ public:
 
   // The health check's limit on a contact's overlap, as a fraction of the
   // smaller radius (run.max_overlap; dem/health_limits.hpp says why a quarter).
@@ -572,6 +605,10 @@ class DemSystem {
     double wall_work_kick = 0.0;  // and in the second
   };
   std::vector<ThreadSums> sums_;
+  // take_step(true) has done the next step's half kick and drift, with
+  // these thread sums (advance()).
+  std::vector<ThreadSums> ahead_;
+  bool drifted_ahead_ = false;
 
   // The last step's prediction for the next (kick): made on several
   // threads for step number `steps`, with the settings it used (a scene
@@ -734,6 +771,47 @@ class DemSystem {
       }
     }
     if (rebuild_next) sums.rebuild_next = true;
+  }
+
+  // kick() and the next step's kick_drift() for thread t's beads in one
+  // pass (static walls only: take_step asks it of no other): each bead's arrays are read once for both, and the
+  // arithmetic is theirs, operation for operation, so that the results are
+  // bitwise those of the two passes. `next` gets the next step's sums.
+  void kick_drift_ahead(int t, int T, ThreadSums& next) {
+    const auto [x, v, w, f, torque, inv_mass, inv_inertia, radius] = bead_arrays();
+    const double h = 0.5 * dt, step_dt = dt;
+    const double max_disp2 = 0.25 * pairs.skin * pairs.skin;
+    const Vec g = gravity;
+    const bool sticky = sticky_plane;
+    constexpr int vz = Dim<D>::vertical;
+    const Vec* const x_built = x_built_.data();
+    Vec* const vp = vp_.data();
+    bool need_rebuild = false;
+    for (std::ptrdiff_t i = bead_begin(t, T), end = bead_begin(t + 1, T); i < end; ++i) {
+      const double im = inv_mass[i];
+      if (im == 0.0) {
+        vp[i] = v[i];
+        continue;
+      }
+      const Vec a = f[i] * im + g;  // the same for both half kicks: the forces have not changed
+      const Vec vi = (v[i] + h * a) + h * a;
+      const Vec xi = x[i] + step_dt * vi;
+      v[i] = vi;
+      x[i] = xi;
+      vp[i] = vi + h * a;
+      if constexpr (Friction) {
+        const AngVec dw = h * (torque[i] * inv_inertia[i]);
+        w[i] = (w[i] + dw) + dw;
+      }
+      if (sticky && p.type[i] == BeadType::flowing && xi[vz] <= radius[i]) {
+        next.frozen += bead_kinetic_energy(i);
+        p.freeze(i);
+        vp[i].setZero();
+        need_rebuild = true;
+      }
+      if ((xi - x_built[i]).squaredNorm() > max_disp2) need_rebuild = true;
+    }
+    if (need_rebuild) next.need_rebuild = true;
   }
 
   // Pairs of a block (which ones: `select`, below). They are sorted by i:

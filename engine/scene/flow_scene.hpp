@@ -222,7 +222,7 @@ class FlowScene {
     const std::uint64_t check_every = hooks_.checkpoint ? steps_per(s_.run.checkpoint_interval) : 0;
     bool settled = false;
     while (sys_.time < max_time) {
-      for (std::uint64_t k = 0; k < chunk; ++k) sys_.step();
+      sys_.advance(chunk);
       if (sys_.time > 0.1 && done()) {
         settled = true;
         break;
@@ -309,8 +309,16 @@ class FlowScene {
     const double wall_before = flow_.wall_seconds;  // earlier sessions of a resumed run
     const auto t0 = SceneClock::now();
     auto last_report = t0;
-    for (std::uint64_t n = first + 1; n <= total; ++n) {
-      sys_.step();
+    // Up to the next step at which something reads the state (a sample, a
+    // snapshot, a progress line: every 256th step), the steps run as one
+    // advance().
+    const auto next_after = [](std::uint64_t n, std::uint64_t k) { return (n / k + 1) * k; };
+    for (std::uint64_t n = first; n < total;) {
+      std::uint64_t stop = std::min(total, next_after(n, every));
+      if (snap_every && hooks_.snapshot) stop = std::min(stop, next_after(n, snap_every));
+      if (hooks_.progress) stop = std::min(stop, next_after(n, 256));
+      sys_.advance(stop - n);
+      n = stop;
       if (snap_every && n % snap_every == 0 && hooks_.snapshot) hooks_.snapshot(make_snapshot(sys_, n));
       if (n % every == 0) {
         scene().sample();

@@ -47,12 +47,12 @@ std::size_t tracer_count(const SceneDescription& s, const Particles<D>& p, doubl
 // each thread's time in the parts of the step.
 template <class Sys>
 FlowTiming time_steps(Sys& sys, std::uint64_t warmup, std::uint64_t steps) {
-  for (std::uint64_t k = 0; k < warmup; ++k) sys.step();
+  sys.advance(warmup);
   const std::size_t builds0 = sys.rebuilds();
   sys.clear_phases();
   sys.time_phases = true;
   const auto t0 = SceneClock::now();
-  for (std::uint64_t k = 0; k < steps; ++k) sys.step();
+  sys.advance(steps);
   FlowTiming t;
   t.seconds = seconds_since(t0);
   sys.time_phases = false;
