@@ -209,8 +209,9 @@ class DemSystem {
     if (time_phases && phases_.size() < std::size_t(T)) phases_.resize(T);
     const Rotation rot = rotation();
     // Drifted by the last step's pass: its thread sums are in ahead_, and
-    // the step goes straight to the barrier before the rebuild decision. The thread count is the last step's: step_threads()
-    // reads the list, which changes only in a rebuild, after the drift.
+    // the step goes straight to the barrier before the rebuild decision.
+    // The thread count is the last step's: step_threads() reads the list,
+    // which changes only in a rebuild, after the drift.
     const bool drifted = drifted_ahead_;
     drifted_ahead_ = false;
     if (drift_next && ahead_.size() < std::size_t(T)) ahead_.resize(T);
@@ -774,9 +775,12 @@ class DemSystem {
   }
 
   // kick() and the next step's kick_drift() for thread t's beads in one
-  // pass (static walls only: take_step asks it of no other): each bead's arrays are read once for both, and the
-  // arithmetic is theirs, operation for operation, so that the results are
-  // bitwise those of the two passes. `next` gets the next step's sums.
+  // pass (static walls only: take_step asks it of no other): each bead's
+  // arrays are read once for both, and the arithmetic is theirs, operation
+  // for operation, so that the results are bitwise those of the two
+  // passes. `next` gets the next step's sums. (Written into kick_drift as
+  // a template flag instead, the same arithmetic ran 3x slower: the thin
+  // incline's `finish` 0.43-0.48 s against 0.13 s per 5,000 steps.)
   void kick_drift_ahead(int t, int T, ThreadSums& next) {
     const auto [x, v, w, f, torque, inv_mass, inv_inertia, radius] = bead_arrays();
     const double h = 0.5 * dt, step_dt = dt;
