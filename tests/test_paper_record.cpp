@@ -338,6 +338,26 @@ BOOST_AUTO_TEST_CASE(the_flowing_layer_at_ratio_2_is_read_from_the_3mm_series) {
   BOOST_TEST((run_claim(rec, "tumbler-flow-thickness-dt2").status == Status::fail));
 }
 
+BOOST_AUTO_TEST_CASE(the_flowing_layer_at_ratio_25_is_read_from_the_4_85mm_series) {
+  // tumbler3d_flow_thickness_dt25: about 34 d (+- 0.5); only the 4.85 mm tracer's d (0.194 mm) counts.
+  const fs::path rec = fresh_record("flow-thickness-25");
+  nlohmann::json other = tumbler(2, 25, 0.003, 0.57, 0.01, 8);
+  other["flowing_layer_thickness_d"] = 34.0;
+  file_case(rec, "t2d-dt25-3mm", other);
+  const ClaimResult none = run_claim(rec, "tumbler-flow-thickness-dt25");
+  BOOST_TEST((none.status == Status::not_run), none.note);
+  BOOST_TEST(none.note.find("not the 4.85 mm series") != std::string::npos, none.note);
+  nlohmann::json s = tumbler(2, 25, 0.00485, 0.57, 0.01, 8);
+  s["flowing_layer_thickness_d"] = 33.8;
+  file_case(rec, "t2d-dt25-4.85mm", s);
+  const ClaimResult near = run_claim(rec, "tumbler-flow-thickness-dt25");
+  BOOST_TEST((near.status == Status::pass), near.note);
+  BOOST_TEST(near.measured == 33.8);
+  s["flowing_layer_thickness_d"] = 33.4;
+  file_case(rec, "t2d-dt25-4.85mm", s);
+  BOOST_TEST((run_claim(rec, "tumbler-flow-thickness-dt25").status == Status::fail));
+}
+
 // A 2D tumbler run of the 3 mm series whose tracer crosses the layer's middle
 // (x = 0) down-slope (towards -x at 15 rpm) `crossings` times, its bottom
 // `gap` small disks above the layer's bottom (+- 0.05 d between crossings);

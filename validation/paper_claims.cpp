@@ -459,6 +459,9 @@ Point revolutions_to_steady(const Candidate& c) {
 std::string three_mm_series(const Candidate& c) {
   return same(c.tracer_d, 0.003, 1e-3) ? std::string() : std::string("not the 3 mm series");
 }
+std::string four_85_mm_series(const Candidate& c) {
+  return same(c.tracer_d, 0.00485, 1e-3) ? std::string() : std::string("not the 4.85 mm series");
+}
 
 // The paper's start (tumbler2d_revolutions_to_steady_dt16): a 3 mm tracer
 // "first placed at random", with passages.csv giving each passage's turns
@@ -618,6 +621,15 @@ void add_tumbler2d(std::vector<Claim>& out) {
                  "tumbler3d_flow_thickness_dt2", "", [](const Reference& ref) {
                    const Selection s =
                        select_runs({Kind::tumbler2d, 2, 2, "d_t/d = 2 and the 3 mm tracer", kMaxTracer, three_mm_series});
+                   return compare_each(ref, s, flow_thickness_in_d, kOneMapPerRun);
+                 }});
+  out.push_back({"tumbler-flow-thickness-dt25",
+                 "tumbler of record at d_t/d = 25 with the 4.85 mm tracer (d = 0.194 mm, within 1 % of the 3D "
+                 "series' 0.192 mm with its 4.8 mm tracer; the record's are 2D, whose thickness the paper finds "
+                 "nearly that of 3D for a given small bead size): flowing layer about 34 d thick at the middle",
+                 "tumbler3d_flow_thickness_dt25", "", [](const Reference& ref) {
+                   const Selection s = select_runs(
+                       {Kind::tumbler2d, 25, 25, "d_t/d = 25 and the 4.85 mm tracer", kMaxTracer, four_85_mm_series});
                    return compare_each(ref, s, flow_thickness_in_d, kOneMapPerRun);
                  }});
   out.push_back({"tumbler2d-dt20-flow-thickness",
