@@ -2,7 +2,7 @@
 //   granseg run SCENE.toml --out DIR [--set key=value ...] [--overwrite] [--resume]
 //   granseg prepare SCENE.toml --data FILE.data [--set key=value ...]
 //   granseg tile FILE.data --times NX NY --out BIG.data
-//   granseg bench incline3d-thin|tumbler2d|tumbler3d|edmd-hs[-rough]|fill-incline3d|fill-tumbler2d|core-latency [--out DIR] [--steps N]
+//   granseg bench incline3d-thin|tumbler2d|tumbler3d|edmd-hs[-rough]|fill-incline3d|fill-tumbler2d|core-latency|memory [--out DIR] [--steps N]
 //   granseg pack --dim 2|3 --beads N [--fraction PHI | --jam] --out FILE.vtp [--data FILE.data]
 //   granseg record RUN_DIR --name NAME [--into DIR]
 //   granseg peek RUN_DIR --out DIR (the results so far of a run in progress)
@@ -32,6 +32,7 @@
 #include "compacity_command.hpp"
 #include "record_command.hpp"
 #include "core_latency.hpp"
+#include "memory_bandwidth.hpp"
 #include "event/edmd_bench.hpp"
 #include "pack_command.hpp"
 #include "sweep_command.hpp"
@@ -524,6 +525,26 @@ int bench_command(const std::string& name, const std::string& out_dir, std::uint
                  {"one_way_ns_greatest", r.one_way_ns_max}});
     return 0;
   }
+  if (name == "memory") {  // a fixed length: four sizes, 5 rounds of about 1 GB each, some 2 s here
+    nlohmann::json sizes = nlohmann::json::array();
+    std::string line = "memory (triad, one core, median of 5 rounds):";
+    for (const std::size_t mib : {3, 24, 96, 768}) {
+      const TriadBandwidth t = measure_triad(mib << 20, 5, std::size_t(1) << 30);
+      sizes.push_back({{"mib", mib},
+                       {"bytes", t.bytes},
+                       {"gb_per_s", t.gb_per_s_median},
+                       {"gb_per_s_least", t.gb_per_s_min},
+                       {"gb_per_s_greatest", t.gb_per_s_max},
+                       {"rounds", t.rounds}});
+      line += fmt::format(" {} MiB {:.1f} GB/s;", mib, t.gb_per_s_median);
+    }
+    std::cerr << line << "\n";
+    // Flat keys too, for bench/run_all.sh (which reads the first number under a key).
+    nlohmann::json js = {{"triad", sizes}};
+    for (const auto& e : sizes) js[fmt::format("triad_{}mib_gb_per_s", e["mib"].get<std::size_t>())] = e["gb_per_s"];
+    write_bench(out_dir, name, 1, js);
+    return 0;
+  }
   if (name == "edmd-hs" || name == "edmd-hs-rough") {
     // edmd-hs-rough: the same spheres with spin and Walton's rule (every contact sticking).
     const EdmdBenchResult r = bench_edmd_hs(steps, name == "edmd-hs-rough");
@@ -541,7 +562,7 @@ int bench_command(const std::string& name, const std::string& out_dir, std::uint
   if (!fs::exists(scene_path))
     throw InputError(scene_path.string(), "",
                      "no such benchmark '" + name +
-                         "' (known: core-latency, edmd-hs, edmd-hs-rough, fill-incline3d, fill-tumbler2d and the scene files of experiments/bench/)");
+                         "' (known: core-latency, memory, edmd-hs, edmd-hs-rough, fill-incline3d, fill-tumbler2d and the scene files of experiments/bench/)");
   SceneDescription scene = load_scene(scene_path.string(), {});
   scene.run.threads = threads;
   if (scene.type == SceneType::tumbler) {
@@ -651,7 +672,7 @@ int main(int argc, char** argv) {
   auto* bench = app.add_subcommand("bench", "time a benchmark case");
   bench->add_option("case", bench_name,
                     "benchmark: edmd-hs (edmd-hs-rough: with Walton friction and spin), fill-incline3d or "
-                    "fill-tumbler2d (hybrid against DEM fill), core-latency (a cache line between two cores), or a "
+                    "fill-tumbler2d (hybrid against DEM fill), core-latency (a cache line between two cores), memory (one core's bandwidth by array size), or a "
                     "scene of experiments/bench/ (incline3d-thin, incline3d-scale, tumbler2d, ...)")
       ->required();
   bench->add_option("--out", bench_out, "where the settled state and the figures go");

@@ -15,6 +15,8 @@
 # (c) the thin incline with 2 threads: CASE-granseg-2threads.json, with each
 #     thread's time in the parts of the step; and how long a cache line
 #     takes from one core to the other (core-latency-granseg-2threads.json);
+#     one core's memory bandwidth by array size around the 70k-over-8k
+#     pairs of (b) (memory-before-granseg.json, memory-after-granseg.json);
 # (d) LAMMPS on the two constant-stiffness inclines (thin, ~7,800 beads;
 #     scale, ~70,000): CASE-lammps.json, and CASE.json with both and the
 #     ratio of these single runs (the target is (b)'s);
@@ -148,8 +150,17 @@ have_data incline3d-thin &&
   two_threads=$(paired_ratio "gs_rate incline3d-thin $steps 2" "gs_rate incline3d-thin $steps 1")
 echo "$two_threads"
 echo "-- cost per particle-step, incline3d-scale over incline3d-thin ($scale_steps steps each)"
+# The larger bed's arrays are about the size of the L3 the host shares with
+# its other machines: one core's bandwidth by array size is measured just
+# before and after its pairs (memory-before/-after-granseg.json), as the
+# ratio follows it (bench/HISTORY.md, 2026-12-24).
+memory_probe() {  # NAME: granseg bench memory into $out/NAME-granseg.json
+  granseg bench memory --out "$paired_dir" >/dev/null && mv "$paired_dir/memory-granseg.json" "$out/$1-granseg.json"
+}
+memory_probe memory-before
 have_data incline3d-thin incline3d-scale &&
   size_cost=$(paired_ratio "gs_rate incline3d-thin $scale_steps 1" "gs_rate incline3d-scale $scale_steps 1")
+memory_probe memory-after
 echo "$size_cost"
 if command -v "${LMP:-lmp}" >/dev/null 2>&1; then
   echo "-- granseg over LAMMPS, one core: incline3d-thin, then incline3d-scale ($scale_steps steps)"
@@ -244,6 +255,21 @@ thin=$(rate incline3d-thin-granseg)
   printf '"ratio20_3d_cost_per_particle_step_over_no_tracer": %s, ' "$(range_of "$ratio20")"
   printf '"ratio60_2d_cost_per_particle_step_over_no_tracer": %s, ' "$(range_of "$ratio60")"
   printf '"cost_per_particle_step_70k_over_8k": %s}},\n' "$(range_of "$size_cost")"
+  # One core's triad bandwidth [GB/s] by array size, just before and after
+  # the 70k-over-8k pairs: the ratio is read beside it.
+  printf '  "memory_triad_gb_per_s_around_size_cost": {'
+  sep=""
+  for when in before after; do
+    printf '%s"%s": {' "$sep" "$when"
+    sep2=""
+    for mib in 3 24 96 768; do
+      printf '%s"%s_mib": %s' "$sep2" "$mib" "$(or_null "memory-$when-granseg" "triad_${mib}mib_gb_per_s")"
+      sep2=", "
+    done
+    printf '}'
+    sep=", "
+  done
+  printf '},\n'
   # Where the two threads' time went (granseg bench's thread_phase_seconds,
   # summed over the threads): the share spent waiting at the step's two
   # barriers, and in the list rebuild (its pair search shared, the rest one thread's).

@@ -13,6 +13,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
@@ -566,6 +567,27 @@ BOOST_AUTO_TEST_CASE(pack_refuses_bad_options) {
   BOOST_TEST(r.status == 1, r.output);
   BOOST_TEST(r.output.find("below the target") != std::string::npos, r.output);
   BOOST_TEST(!fs::exists(vtp));
+}
+
+// bench/run_all.sh reads triad_<size>mib_gb_per_s around its 70k-over-8k
+// pairs: four sizes, each its three arrays' bytes and a finite bandwidth
+// within its rounds' least and greatest.
+BOOST_AUTO_TEST_CASE(memory_probe_writes_the_triad_bandwidth_of_each_size) {
+  const fs::path out = work / "memory";
+  const auto r = granseg("bench memory --out " + out.string());
+  BOOST_TEST_REQUIRE(r.status == 0, r.output);
+  const auto js = nlohmann::json::parse(std::ifstream(out / "memory-granseg.json"));
+  BOOST_TEST_REQUIRE(js.at("triad").size() == 4u);
+  for (const auto& t : js.at("triad")) {
+    const std::size_t mib = t.at("mib");
+    const std::size_t n = (mib << 20) / (3 * sizeof(double));
+    BOOST_TEST(t.at("bytes").get<std::size_t>() == 3 * n * sizeof(double));
+    const double rate = t.at("gb_per_s");
+    BOOST_TEST((std::isfinite(rate) && rate > 0.0), "gb_per_s " << rate);
+    BOOST_TEST(t.at("gb_per_s_least").get<double>() <= rate);
+    BOOST_TEST(t.at("gb_per_s_greatest").get<double>() >= rate);
+    BOOST_TEST(js.at(fmt::format("triad_{}mib_gb_per_s", mib)).get<double>() == rate);
+  }
 }
 
 // bench/run_all.sh reads one_way_ns into summary.json's machine: on two
