@@ -10,7 +10,8 @@
 #     is CASE's without its tracer);
 # (b) the ratios the performance targets are stated in, each the median of
 #     BENCH_PAIRS pairs of runs made in turn (tracer case over its -none twin,
-#     two threads over one, the 70,416-bead bed over the thin one, granseg
+#     two threads over one, the 70,416-bead bed over the thin one (granseg,
+#     then LAMMPS on the same beds), granseg
 #     over LAMMPS gran/hooke/history on the same data file);
 # (c) the thin incline with 2 threads: CASE-granseg-2threads.json, with each
 #     thread's time in the parts of the step; and how long a cache line
@@ -139,7 +140,7 @@ range_of() { local rest=${1#* }; printf '[%s, %s]' "${rest%% *}" "${rest#* }"; }
 echo "== (b) paired runs, $pairs pairs each"
 echo "-- tracer cost: cost per particle-step of each tracer case over its -none twin"
 none="null null null"
-ratio20=$none ratio60=$none two_threads=$none size_cost=$none thin_lammps=$none scale_lammps=$none
+ratio20=$none ratio60=$none two_threads=$none size_cost=$none lammps_size_cost=$none thin_lammps=$none scale_lammps=$none
 have_data incline3d-ratio20 incline3d-ratio20-none &&
   ratio20=$(paired_ratio "gs_rate incline3d-ratio20-none $steps 1" "gs_rate incline3d-ratio20 $steps 1")
 have_data incline2d-ratio60 incline2d-ratio60-none &&
@@ -157,11 +158,17 @@ echo "-- cost per particle-step, incline3d-scale over incline3d-thin ($scale_ste
 memory_probe() {  # NAME: granseg bench memory into $out/NAME-granseg.json
   granseg bench memory --out "$paired_dir" >/dev/null && mv "$paired_dir/memory-granseg.json" "$out/$1-granseg.json"
 }
+# LAMMPS's own ratio, in pairs run right after granseg's, says how much of
+# it the host takes from any code (its single runs in (d) are minutes apart).
 memory_probe memory-before
 have_data incline3d-thin incline3d-scale &&
   size_cost=$(paired_ratio "gs_rate incline3d-thin $scale_steps 1" "gs_rate incline3d-scale $scale_steps 1")
+echo "granseg: $size_cost"
+if command -v "${LMP:-lmp}" >/dev/null 2>&1 && have_data incline3d-thin incline3d-scale; then
+  lammps_size_cost=$(paired_ratio "lmp_rate incline3d-thin $scale_steps" "lmp_rate incline3d-scale $scale_steps")
+  echo "LAMMPS: $lammps_size_cost"
+fi
 memory_probe memory-after
-echo "$size_cost"
 if command -v "${LMP:-lmp}" >/dev/null 2>&1; then
   echo "-- granseg over LAMMPS, one core: incline3d-thin, then incline3d-scale ($scale_steps steps)"
   have_data incline3d-thin &&
@@ -241,6 +248,7 @@ thin=$(rate incline3d-thin-granseg)
   printf '    "ratio20_3d_cost_per_particle_step_over_no_tracer": %s,\n' "$(median_of "$ratio20")"
   printf '    "ratio60_2d_cost_per_particle_step_over_no_tracer": %s,\n' "$(median_of "$ratio60")"
   printf '    "cost_per_particle_step_70k_over_8k": %s,\n' "$(median_of "$size_cost")"
+  printf '    "lammps_cost_per_particle_step_70k_over_8k": %s,\n' "$(median_of "$lammps_size_cost")"
   printf '    "memory_per_bead_kb": {"granseg": %s, "lammps": %s},\n' \
     "$(per_bead_kb incline3d-thin-granseg incline3d-scale-granseg)" \
     "$(per_bead_kb incline3d-thin-lammps incline3d-scale-lammps)"
@@ -254,9 +262,11 @@ thin=$(rate incline3d-thin-granseg)
   printf '"two_threads_over_one": %s, ' "$(range_of "$two_threads")"
   printf '"ratio20_3d_cost_per_particle_step_over_no_tracer": %s, ' "$(range_of "$ratio20")"
   printf '"ratio60_2d_cost_per_particle_step_over_no_tracer": %s, ' "$(range_of "$ratio60")"
-  printf '"cost_per_particle_step_70k_over_8k": %s}},\n' "$(range_of "$size_cost")"
+  printf '"cost_per_particle_step_70k_over_8k": %s, ' "$(range_of "$size_cost")"
+  printf '"lammps_cost_per_particle_step_70k_over_8k": %s}},\n' "$(range_of "$lammps_size_cost")"
   # One core's triad bandwidth [GB/s] by array size, just before and after
-  # the 70k-over-8k pairs: the ratio is read beside it.
+  # the 70k-over-8k pairs (granseg's, then LAMMPS's): the ratios are read
+  # beside it.
   printf '  "memory_triad_gb_per_s_around_size_cost": {'
   sep=""
   for when in before after; do
