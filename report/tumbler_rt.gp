@@ -3,8 +3,9 @@
 # results of record (columns: series, size_ratio, value, std, x_lo, x_hi,
 # y_lo, y_hi), with the paper's stated values as boxes (value +- tolerance
 # over the size ratios each statement covers; reference_data/paper.toml).
-# Series: 1 2D simulation of record, 3 mm tracer; 2 2D, another tracer
-# (4.85 mm); 3 3D simulation of record; 4 not converged (open);
+# Series: 1 2D simulation of record, 3 mm tracer; 2 2D, another tracer up
+# to 6 mm (4.85 mm); 3 3D simulation of record; 4 not converged (open);
+# 5 2D, a tracer above 6 mm (9.7 mm, D = 5 d_t);
 # 11 2D asymptote ≈ 0.55 (3 mm series); 12 2D largest ratios ≈ 0.5 (4.85 mm);
 # 13 2D maximum at d_t/d = 2.5; 14 2D periphery for d_t/d 1.2-3 (3 mm);
 # 15 3D experiments' asymptote ≈ 0.35; 16 3D maximum at d_t/d 1.5-2.
@@ -25,7 +26,7 @@ do for [s=1:16] {
   stats datafile skip 1 using (column(1) == s ? 1 : 0) nooutput
   has[s] = (STATS_sum > 0)
 }
-note = (has[1] + has[2] + has[3] + has[4] == 0) ? 'no run of record yet: the paper''s values only' : 'results of record'
+note = (has[1] + has[2] + has[3] + has[4] + has[5] == 0) ? 'no run of record yet: the paper''s values only' : 'results of record'
 pick(s) = (column(1) == s ? column(2) : NaN)
 
 # The plot command, one clause per series present.
@@ -35,6 +36,7 @@ style[1] = "yerrorbars pt 9 ps 1.6 lc rgb '#1f77b4'";  label[1] = "2D of record,
 style[2] = "yerrorbars pt 5 ps 1.4 lc rgb '#d62728'";  label[2] = "2D of record, other tracer (4.85 mm)"
 style[3] = "yerrorbars pt 7 ps 1.4 lc rgb '#2ca02c'";  label[3] = "3D of record"
 style[4] = "yerrorbars pt 6 ps 1.4 lc rgb '#7f7f7f'";  label[4] = "of record, not converged"
+style[5] = "yerrorbars pt 13 ps 1.5 lc rgb '#ff7f0e'";  label[5] = "2D of record, 9.7 mm tracer (D = 5 d_t)"
 style[11] = "boxxyerror lc rgb '#1f77b4'"; label[11] = "paper 2D: asymptote ≈ 0.55 (3 mm)"
 style[12] = "boxxyerror lc rgb '#17becf'"; label[12] = "paper 2D: ≈ 0.5 at the largest ratios"
 style[13] = "boxxyerror lc rgb '#9467bd'"; label[13] = "paper 2D: maximum at 2.5"
@@ -42,7 +44,7 @@ style[14] = "boxxyerror lc rgb '#8c564b'"; label[14] = "paper 2D: periphery for 
 style[15] = "boxxyerror lc rgb '#2ca02c'"; label[15] = "3D experiments: asymptote ≈ 0.35"
 style[16] = "boxxyerror lc rgb '#bcbd22'"; label[16] = "paper 3D: maximum at 1.5-2"
 cmd = ''
-do for [s in "11 12 13 14 15 16 1 2 3 4"] {
+do for [s in "11 12 13 14 15 16 1 2 3 4 5"] {
   k = int(s)
   if (has[k]) {
     cols = (k > 10) ? '3:5:6:7:8' : '3:4'

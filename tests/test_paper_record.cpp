@@ -358,6 +358,42 @@ BOOST_AUTO_TEST_CASE(the_flowing_layer_at_ratio_25_is_read_from_the_4_85mm_serie
   BOOST_TEST((run_claim(rec, "tumbler-flow-thickness-dt25").status == Status::fail));
 }
 
+BOOST_AUTO_TEST_CASE(the_tracer_size_effects_pair_runs_at_the_same_ratio) {
+  // tumbler2d_tracer_size_effect_upto6mm: |R_t(other) - R_t(3 mm)| / R_t(3 mm) within 0.04 of 0;
+  // tumbler2d_tracer_size_effect_9p7mm: the 9.7 mm tracer's against a tracer up to 6 mm, 0.04 +- 0.005,
+  // at d_t/d = 25 or 40 only. R_t std 0.001 R over 8 passages: about 0.0017 added to each tolerance.
+  const fs::path rec = fresh_record("tracer-size");
+  file_case(rec, "t2d-dt25-3mm", tumbler(2, 25, 0.003, 0.57, 0.001, 8));
+  const ClaimResult alone = run_claim(rec, "tumbler2d-tracer-size-effect-9p7mm");
+  BOOST_TEST((alone.status == Status::not_run), alone.note);
+  BOOST_TEST(alone.note.find("the 9.7 mm one") != std::string::npos, alone.note);
+
+  file_case(rec, "t2d-dt25-4.85mm", tumbler(2, 25, 0.00485, 0.58, 0.001, 8));
+  const ClaimResult small = run_claim(rec, "tumbler2d-tracer-size-effect");
+  BOOST_TEST((small.status == Status::pass), small.note);
+  BOOST_TEST(small.measured == 0.01 / 0.57, boost::test_tools::tolerance(1e-9));
+  fs::remove_all(rec / "t2d-dt25-4.85mm");
+
+  file_case(rec, "t2d-dt25-9.7mm", tumbler(2, 25, 0.0097, 0.57 * 1.04, 0.001, 8));
+  const ClaimResult paper = run_claim(rec, "tumbler2d-tracer-size-effect-9p7mm");
+  BOOST_TEST((paper.status == Status::pass), paper.note);
+  BOOST_TEST(paper.measured == 0.04, boost::test_tools::tolerance(1e-9));
+  // Above 6 mm: not one of the "almost identical" tracers.
+  const ClaimResult upto6 = run_claim(rec, "tumbler2d-tracer-size-effect");
+  BOOST_TEST((upto6.status == Status::not_run), upto6.note);
+
+  file_case(rec, "t2d-dt25-9.7mm", tumbler(2, 25, 0.0097, 0.57, 0.001, 8));  // no effect: fail
+  const ClaimResult none = run_claim(rec, "tumbler2d-tracer-size-effect-9p7mm");
+  BOOST_TEST((none.status == Status::fail), none.note);
+  BOOST_TEST(none.measured == 0.0);
+
+  fs::remove_all(rec / "t2d-dt25-9.7mm");
+  file_case(rec, "t2d-dt30-3mm", tumbler(2, 30, 0.003, 0.57, 0.001, 8));
+  file_case(rec, "t2d-dt30-9.7mm", tumbler(2, 30, 0.0097, 0.57 * 1.04, 0.001, 8));  // not the paper's 25 or 40
+  const ClaimResult other = run_claim(rec, "tumbler2d-tracer-size-effect-9p7mm");
+  BOOST_TEST((other.status == Status::not_run), other.note);
+}
+
 // A 2D tumbler run of the 3 mm series whose tracer crosses the layer's middle
 // (x = 0) down-slope (towards -x at 15 rpm) `crossings` times, its bottom
 // `gap` small disks above the layer's bottom (+- 0.05 d between crossings);

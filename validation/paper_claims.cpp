@@ -568,6 +568,48 @@ const std::string kTwoSeTumbler =
     "twice the standard error of R_t/R (R_t_std / sqrt(kept passages) / R), plus for a tracer of the other series "
     "the paper's 4 % bound on the tracer-size effect";
 
+// Pairs of 2D tumbler runs of `s` at the same d_t/d, one with a tracer
+// `is_reference` accepts and one with a tracer `is_other` accepts:
+// |R_t(other) - R_t(reference)| / R_t(reference), twice the two R_t's
+// combined standard error (over R_t(reference)) added to the tolerance; the
+// pair furthest outside its tolerance is the measurement.
+Measurement tracer_size_effect(const Reference& ref, const Selection& s, const std::function<bool(double)>& is_reference,
+                               const std::function<bool(double)>& is_other, const std::string& which) {
+  Selection pairs;
+  pairs.record = s.record;
+  pairs.left_out = s.left_out;
+  Measurement m;
+  m.expected = *ref.value;
+  m.measured = NAN;
+  nlohmann::json list = nlohmann::json::array();
+  double worst = -INFINITY;
+  for (const Candidate& a : s.used) {
+    if (!is_reference(a.tracer_d)) continue;
+    for (const Candidate& b : s.used) {
+      if (&a == &b || !is_other(b.tracer_d) || !same(a.ratio, b.ratio, 1e-4)) continue;
+      const Point pa = rt_over_r(a), pb = rt_over_r(b);
+      const double v = std::abs(pb.value - pa.value) / pa.value;
+      const double sa = num(pa.about["standard_error"]), sb = num(pb.about["standard_error"]);
+      const double added = std::isfinite(sa) && std::isfinite(sb) ? 2 * std::hypot(sa, sb) / pa.value : 0.0;
+      list.push_back({{"size_ratio", a.ratio}, {"run_reference", a.run->name}, {"run_other", b.run->name},
+                      {"reference_tracer_diameter", a.tracer_d}, {"other_tracer_diameter", b.tracer_d},
+                      {"relative_difference", v}, {"added_tolerance", added}});
+      pairs.of_record.push_back(a.run->origin());
+      pairs.of_record.push_back(b.run->origin());
+      const double excess = std::abs(v - m.expected) - ref.allowed_deviation(m.expected) - added;
+      if (excess > worst) worst = excess, m.measured = v, m.added_tolerance = added;
+    }
+  }
+  if (list.empty())
+    throw NotRun(fmt::format("the record ({}) holds no pair of converged 2D tumbler runs at the same d_t/d with {}",
+                             record_dir(), which),
+                 s.details());
+  m.details = pairs.details();
+  m.details["pairs"] = list;
+  m.details["added_tolerance"] = "twice the combined standard error of the two R_t, over the reference tracer's R_t";
+  return m;
+}
+
 void add_tumbler2d(std::vector<Claim>& out) {
   out.push_back({"tumbler2d-periphery-small-ratios",
                  "2D tumbler of record, d_t/d 1.2 to 3: the tracer is at the periphery, gap (R - d_t/2 - R_t)/d "
@@ -664,40 +706,25 @@ void add_tumbler2d(std::vector<Claim>& out) {
   out.push_back({"tumbler2d-tracer-size-effect",
                  "2D tumbler of record, the same d_t/d with the 3 mm and another tracer up to 6 mm: R_t within 4 %",
                  "tumbler2d_tracer_size_effect_upto6mm", "", [](const Reference& ref) {
-                   const Selection s = select_runs({Kind::tumbler2d, 0, 1e9, "any size ratio"});
-                   Selection pairs;
-                   pairs.record = s.record;
-                   pairs.left_out = s.left_out;
-                   Measurement m;
-                   m.expected = *ref.value;
-                   m.measured = NAN;
-                   nlohmann::json list = nlohmann::json::array();
-                   double worst = -INFINITY;
-                   for (const Candidate& a : s.used) {
-                     if (!same(a.tracer_d, 0.003, 1e-3)) continue;
-                     for (const Candidate& b : s.used) {
-                       if (same(b.tracer_d, 0.003, 1e-3) || !same(a.ratio, b.ratio, 1e-4)) continue;
-                       const Point pa = rt_over_r(a), pb = rt_over_r(b);
-                       const double v = std::abs(pb.value - pa.value) / pa.value;
-                       const double sa = num(pa.about["standard_error"]), sb = num(pb.about["standard_error"]);
-                       const double added = std::isfinite(sa) && std::isfinite(sb) ? 2 * std::hypot(sa, sb) / pa.value : 0.0;
-                       list.push_back({{"size_ratio", a.ratio}, {"run_3mm", a.run->name}, {"run_other", b.run->name},
-                                       {"other_tracer_diameter", b.tracer_d}, {"relative_difference", v},
-                                       {"added_tolerance", added}});
-                       pairs.of_record.push_back(a.run->origin());
-                       pairs.of_record.push_back(b.run->origin());
-                       const double excess = v - ref.allowed_deviation(m.expected) - added;
-                       if (excess > worst) worst = excess, m.measured = v, m.added_tolerance = added;
-                     }
-                   }
-                   if (list.empty())
-                     throw NotRun(fmt::format("the record ({}) holds no pair of converged 2D tumbler runs at the same "
-                                              "d_t/d with the 3 mm and another tracer up to 6 mm", record_dir()),
-                                  s.details());
-                   m.details = pairs.details();
-                   m.details["pairs"] = list;
-                   m.details["added_tolerance"] = "twice the combined standard error of the two R_t, over R_t(3 mm)";
-                   return m;
+                   return tracer_size_effect(
+                       ref, select_runs({Kind::tumbler2d, 0, 1e9, "any size ratio"}),
+                       [](double d) { return same(d, 0.003, 1e-3); }, [](double d) { return !same(d, 0.003, 1e-3); },
+                       "the 3 mm and another tracer up to 6 mm");
+                 }});
+  out.push_back({"tumbler2d-tracer-size-effect-9p7mm",
+                 "2D tumbler of record, d_t/d = 25 or 40 with the 9.7 mm tracer (D = 5 d_t) and a tracer up to 6 mm: "
+                 "R_t differs by about 4 %",
+                 "tumbler2d_tracer_size_effect_9p7mm", "", [](const Reference& ref) {
+                   Filter f{Kind::tumbler2d, 25, 40, "d_t/d = 25 or 40"};
+                   f.max_tracer = 0.0097;
+                   f.extra = [](const Candidate& c) {
+                     return same(c.ratio, 25, 1e-4) || same(c.ratio, 40, 1e-4)
+                                ? std::string()
+                                : std::string("d_t/d neither 25 nor 40 (the paper's comparison)");
+                   };
+                   return tracer_size_effect(
+                       ref, select_runs(f), [](double d) { return d <= kMaxTracer * (1 + 1e-6); },
+                       [](double d) { return same(d, 0.0097, 1e-3); }, "a tracer up to 6 mm and the 9.7 mm one");
                  }});
 }
 
@@ -1017,7 +1044,12 @@ Table tumbler_table(const TierResult& r) {
     const nlohmann::json tr = run.tracer();
     if (!tr.is_object()) continue;
     const double R = num(run.summary.value("R", nlohmann::json()));
-    const double series = !tr.value("converged", false) ? 4 : three ? 3 : same(num(tr["diameter"]), 0.003, 1e-3) ? 1 : 2;
+    const double dt = num(tr["diameter"]);
+    const double series = !tr.value("converged", false) ? 4
+                          : three                         ? 3
+                          : same(dt, 0.003, 1e-3)         ? 1
+                          : dt <= kMaxTracer * (1 + 1e-6) ? 2
+                                                          : 5;
     t.rows.push_back(point_row(series, num(tr["size_ratio"]), num(tr.value("R_t", nlohmann::json())) / R,
                                num(tr.value("R_t_std", nlohmann::json())) / R));
   }
