@@ -402,6 +402,7 @@ nlohmann::json timing_json(const FlowTiming& t) {
           {"neighbour_rebuilds", t.rebuilds},
           {"listed_pairs", t.listed_pairs},
           {"contacts", t.contacts},
+          {"prefetch_partners", t.prefetch_partners},
           {"thread_phase_seconds", phases}};
 }
 

@@ -341,3 +341,42 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(advance_is_bitwise_the_steps_one_at_a_time, T, Dim
                             << advanced.reorders << " reorders, " << frozen << " beads frozen");
   }
 }
+
+// The span that decides the force loop's prefetch of partners
+// (DemSystem::decide_partner_prefetch): two planes of reorder()'s cells, a
+// plane lying across the longest axis; with no reordering, the whole bed.
+// It does not depend on the processor; the decision (span over half the
+// L2 cache) does, so the test only asks it of beds far below any L2.
+BOOST_AUTO_TEST_CASE(partner_prefetch_weighs_two_planes_of_the_reorder) {
+  const auto lattice = [](int nx, int ny, int nz, bool sort) {
+    SceneDescription s;
+    s.dimension = 3;
+    System<3> sys;
+    configure_contact(sys, s);
+    sys.set_skin(0.1 * s.beads.diameter);
+    sys.sort_every_builds = sort ? 1 : 0;
+    const double d = s.beads.diameter, a = 1.02 * d;
+    const int n[3] = {nx, ny, nz};
+    for (int k = 0; k < 3; ++k) sys.box.hi[k] = n[k] * a, sys.box.periodic[k] = true;
+    int id = 0;
+    for (int i = 0; i < nx; ++i)
+      for (int j = 0; j < ny; ++j)
+        for (int k = 0; k < nz; ++k) {
+          const double r = 0.5 * d;
+          sys.p.add(Dim<3>::Vec((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a), r, bead_mass<3>(s, r),
+                    BeadType::flowing, ++id);
+        }
+    sys.reset();
+    return sys;
+  };
+  const auto narrow = lattice(24, 8, 4, true);  // planes of 8 x 4 cells across x
+  const auto longer = lattice(48, 8, 4, true);  // the same planes, twice as many
+  const auto wide = lattice(24, 24, 4, true);   // planes of 24 x 4 cells across y
+  const auto unsorted = lattice(24, 8, 4, false);
+  BOOST_TEST(narrow.partner_span_bytes() > 0.0);
+  BOOST_TEST(longer.partner_span_bytes() / narrow.partner_span_bytes() == 1.0, boost::test_tools::tolerance(0.1));
+  BOOST_TEST(wide.partner_span_bytes() / narrow.partner_span_bytes() == 3.0, boost::test_tools::tolerance(0.1));
+  BOOST_TEST(unsorted.partner_span_bytes() / narrow.partner_span_bytes() == 12.0, boost::test_tools::tolerance(0.1));
+  BOOST_TEST(narrow.partner_span_bytes() < 64.0 * 1024);  // far below any L2
+  BOOST_TEST(!narrow.prefetches_partners());
+}

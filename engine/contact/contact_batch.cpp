@@ -178,6 +178,27 @@ template <int D>
   return _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), pack));
 }
 
+// The lines of the beads j of the four pairs at `ahead` (PairGeometry).
+template <int D, bool Friction>
+[[gnu::always_inline]] inline void prefetch_partners(const PairGeometry<D>& g, const std::uint32_t* ahead) {
+  constexpr std::size_t A = D == 3 ? 3 : 1;
+  const auto& pt = *g.partners;
+#pragma GCC unroll 4
+  for (int k = 0; k < 4; ++k) {
+    const std::size_t j = ahead[3 * k + 1];
+    __builtin_prefetch(g.x + D * j);
+    __builtin_prefetch(g.radius + j);
+    __builtin_prefetch(pt.vp + D * j);
+    __builtin_prefetch(pt.f + D * j);
+    __builtin_prefetch(pt.inv_mass + j);
+    if constexpr (Friction) {
+      __builtin_prefetch(pt.v + D * j);
+      __builtin_prefetch(pt.w + A * j);
+      __builtin_prefetch(pt.torque + A * j);
+    }
+  }
+}
+
 template <int D, bool Friction>
 [[gnu::target("avx2")]] std::size_t select_contacts_avx2(ContactBatch<D, Friction>& b, std::uint32_t* bm,
                                                          const PairGeometry<D>& g, std::size_t& q_io,
@@ -188,6 +209,8 @@ template <int D, bool Friction>
   std::size_t q = q_io;
   for (; q + 4 <= to && count + 4 <= capacity; q += 4) {
     const std::uint32_t* w = g.pairs + 3 * q;
+    if (g.partners && q + partner_prefetch_ahead + 4 <= to)
+      prefetch_partners<D, Friction>(g, w + 3 * partner_prefetch_ahead);
     __m256d dx[4];
     double rsum[4];
     int own = 0;

@@ -71,6 +71,15 @@ struct ContactConstants {
 // loop of the force loop packs them, the same values to the bit (the same
 // operations in the same order). Pairs whose j is at or above own_end are
 // left out, as that loop leaves them.
+//
+// With `partners` set, the test also prefetches, for the pairs
+// partner_prefetch_ahead places ahead, every line of bead j that the
+// force loop reads or writes after it (position and radius for the test,
+// velocities, spin and inverse mass for the gather, force and torque for
+// the scatter): on a bed whose partners fall out of the L2 cache before
+// the loop comes back to them, the loads of the gather and the scatter
+// otherwise wait on the L3 or on memory (DemSystem::decide_partner_prefetch
+// says which beds, and bench/HISTORY.md what it measured).
 template <int D>
 struct PairGeometry {
   const std::uint32_t* pairs;  // (i, j, image) for each pair, i < j
@@ -80,7 +89,21 @@ struct PairGeometry {
   const double* overlap;       // last step's overlap of pair m at overlap[m * state_stride]
   std::size_t state_stride;
   std::uint32_t own_end;        // std::uint32_t(-1): every pair is taken
+  struct Partners {
+    const double* vp;        // D a bead: the predicted velocity (the dashpot's)
+    const double* f;         // D a bead
+    const double* inv_mass;
+    const double* v;         // D a bead; with friction only, as are w and torque
+    const double* w;         // D == 3 ? 3 : 1 a bead
+    const double* torque;    // the same
+  };
+  const Partners* partners = nullptr;  // null: no prefetch
 };
+
+// 32 pairs are some nine beads' pairs, a few hundred nanoseconds of the
+// loop: measured on the 70,416-bead incline against 16 (0.98x the rate)
+// and 64 (0.87x), bench/HISTORY.md 2026-12-24, late.
+inline constexpr std::size_t partner_prefetch_ahead = 32;
 
 // Takes pairs q, q+1, ... in groups of four while a group fits before `to`
 // and in the batch's capacity; returns the new count and leaves q at the

@@ -41,6 +41,7 @@
 
 #include <fmt/format.h>
 #include <omp.h>
+#include <unistd.h>  // sysconf: the L2 cache's size
 
 #include "contact/contact_batch.hpp"
 #include "contact/contact_law.hpp"
@@ -431,12 +432,23 @@ class DemSystem {
     workspaces_.clear();
     split_ = {};
     prediction_ = {};
+    decide_partner_prefetch();
   }
+
+  // Whether the force loop prefetches the lines of each listed partner
+  // ahead of its distance test (contact/contact_batch.hpp), decided at each
+  // list build: see decide_partner_prefetch. Performance only: the
+  // arithmetic, and so every result, is the same either way.
+  bool prefetches_partners() const { return prefetch_partners_; }
+  // The span it weighs: the bytes of two planes of beads and their pairs.
+  double partner_span_bytes() const { return partner_span_bytes_; }
 
  private:
   std::vector<Vec> vp_;      // predicted velocities, used by the dashpot only
   EnergyDissipated dissipated_;
   std::vector<Vec> x_built_;
+  bool prefetch_partners_ = false;  // decide_partner_prefetch
+  double partner_span_bytes_ = 0.0;
   struct Spill {
     std::uint32_t j;
     Vec f;
@@ -551,14 +563,74 @@ class DemSystem {
   void finish_rebuild() {
     pairs.finish_build(p, box);
     x_built_ = p.x;
+    decide_partner_prefetch();
+  }
+
+  // The cells of reorder()'s order: their size, the bed's lower corner, the
+  // cells along each axis, and the axes from the shortest extent to the
+  // longest (the last varies slowest).
+  struct OrderGrid {
+    Vec lo = Vec::Zero();
+    double cell = 0.0;
+    std::array<int, D> axis{};
+    std::array<std::uint64_t, D> cells{};
+  };
+  OrderGrid order_grid() const {
+    OrderGrid g;
+    const std::size_t n = p.size();
+    Vec hi = p.x[0];
+    g.lo = p.x[0];
+    for (const auto& x : p.x) g.lo = g.lo.cwiseMin(x), hi = hi.cwiseMax(x);
+    g.cell = 2.0 * p.radius[n / 2] + pairs.skin;
+    for (int k = 0; k < D; ++k) g.axis[k] = k;
+    std::stable_sort(g.axis.begin(), g.axis.end(), [&](int a, int b) { return hi[a] - g.lo[a] < hi[b] - g.lo[b]; });
+    for (int k = 0; k < D; ++k) g.cells[k] = static_cast<std::uint64_t>((hi[k] - g.lo[k]) / g.cell) + 1;
+    return g;
+  }
+
+  // A bead's partners j > i lie within about a plane of cells ahead of it
+  // in reorder()'s order, so between a bead's first visit as a partner and
+  // its last the loop reads some two planes of beads and their pairs. Where
+  // these take more than half the L2 cache they are evicted before the
+  // loop comes back to them, and the prefetch pays: measured (one thread,
+  // bench/HISTORY.md 2026-12-24, late) the 70,416-bead incline (60 x 60 x
+  // 20.5 d, two planes ~0.9 MB) at 1.11x the rate with it (median of 6
+  // pairs in turn; 1.14-1.32x in pairs run side by side), the thin one
+  // (20 x 20 x 20.5 d, ~0.3 MB) at 0.94x (six pairs side by side: its extra
+  // instructions, 14 % of the run's, for loads that hit the L2 anyway).
+  // The cut at half the L2 lies between the two, and between the thin
+  // bed's tiles 2 x 1 and 2 x 2, whose cost per particle-step jumped
+  // (bench/HISTORY.md, 2026-12-24, later session). Without reordering the
+  // partners can lie anywhere: the whole bed counts as the span.
+  void decide_partner_prefetch() {
+    prefetch_partners_ = false, partner_span_bytes_ = 0.0;
+    const std::size_t n = p.size();
+    if (n < 2) return;
+    std::size_t span_beads = n;
+    if (sort_every_builds) {
+      const OrderGrid g = order_grid();
+      span_beads = std::min<std::size_t>(n, 2 * n / std::max<std::uint64_t>(1, g.cells[g.axis[D - 1]]));
+    }
+    constexpr std::size_t bead_bytes =
+        (Friction ? 4 : 3) * sizeof(Vec) + (Friction ? 2 * sizeof(AngVec) : 0) + 2 * sizeof(double);
+    constexpr std::size_t pair_bytes = sizeof(typename PairList<D, State>::Block::Pair) + sizeof(State);
+    const double pairs_per_bead = double(pairs.small.pairs.size() + pairs.large.pairs.size()) / double(n);
+    partner_span_bytes_ = double(span_beads) * (double(bead_bytes) + pairs_per_bead * double(pair_bytes));
+    prefetch_partners_ = partner_span_bytes_ > 0.5 * double(l2_cache_bytes());
+  }
+  // The L2 cache of the processor, as the C library reports it (512 KiB
+  // where it does not).
+  static std::size_t l2_cache_bytes() {
+    static const std::size_t bytes = [] {
+      const long b = sysconf(_SC_LEVEL2_CACHE_SIZE);
+      return b > 0 ? std::size_t(b) : std::size_t(512) << 10;
+    }();
+    return bytes;
   }
 
   void reorder() {
     const std::size_t n = p.size();
     if (n < 2) return;
-    Vec lo = p.x[0], hi = p.x[0];
-    for (const auto& x : p.x) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
-    const double cell = 2.0 * p.radius[n / 2] + pairs.skin;
     // Row-major cell order, the bed's longest axis slowest: the force loop
     // walks i in order, and a bead's partners j > i lie within about two
     // planes of cells ahead, so the beads it revisits stay in cache. A
@@ -566,19 +638,17 @@ class DemSystem {
     // faces far ahead in memory: on the 70,416-bead incline the force
     // loop missed the cache on x[j], v[j] and f[j] (perf samples), and
     // this order made the whole process 0.77x the time (one thread).
-    std::array<int, D> axis;
-    for (int k = 0; k < D; ++k) axis[k] = k;
-    std::stable_sort(axis.begin(), axis.end(), [&](int a, int b) { return hi[a] - lo[a] < hi[b] - lo[b]; });
+    const OrderGrid g = order_grid();
     std::array<std::uint64_t, D> stride;
     std::uint64_t m = 1;
     for (int k = 0; k < D; ++k) {
-      stride[axis[k]] = m;
-      m *= static_cast<std::uint64_t>((hi[axis[k]] - lo[axis[k]]) / cell) + 1;
+      stride[g.axis[k]] = m;
+      m *= g.cells[g.axis[k]];
     }
     std::vector<std::uint64_t> key(n);
     for (std::size_t i = 0; i < n; ++i) {
       std::uint64_t c = 0;
-      for (int k = 0; k < D; ++k) c += static_cast<std::uint64_t>((p.x[i][k] - lo[k]) / cell) * stride[k];
+      for (int k = 0; k < D; ++k) c += static_cast<std::uint64_t>((p.x[i][k] - g.lo[k]) / g.cell) * stride[k];
       key[i] = c;
     }
     std::vector<std::uint32_t> order(n), new_index(n);
@@ -885,13 +955,18 @@ class DemSystem {
     static_assert(sizeof(typename Block::Pair) == 3 * sizeof(std::uint32_t) && sizeof(Vec) == D * sizeof(double) &&
                   sizeof(State) % sizeof(double) == 0);
     constexpr bool consecutive = std::is_base_of_v<PairRange, Select>;
+    const typename PairGeometry<D>::Partners partners{
+        reinterpret_cast<const double*>(vp),     reinterpret_cast<const double*>(f), inv_mass,
+        reinterpret_cast<const double*>(v),      reinterpret_cast<const double*>(w),
+        reinterpret_cast<const double*>(torque)};
     const PairGeometry<D> geometry{reinterpret_cast<const std::uint32_t*>(listed),
                                    reinterpret_cast<const double*>(x),
                                    radius,
                                    shift[0].data(),
                                    state ? &state->overlap : nullptr,
                                    sizeof(State) / sizeof(double),
-                                   Select::skips_boundary ? std::uint32_t(own_end) : std::uint32_t(-1)};
+                                   Select::skips_boundary ? std::uint32_t(own_end) : std::uint32_t(-1),
+                                   prefetch_partners_ ? &partners : nullptr};
     for (std::size_t q = from; q < to;) {
       std::size_t count = 0;
       if constexpr (consecutive) count = select_contacts(b, bm, geometry, q, to, count);

@@ -86,6 +86,7 @@ struct FlowTiming {
   // and those in contact, both blocks, so that costs per pair compare
   // between scenes.
   std::size_t listed_pairs = 0, contacts = 0;
+  bool prefetch_partners = false;  // DemSystem::prefetches_partners at the end
   std::vector<StepPhases> phases;  // each thread's time in the parts of the timed steps
 };
 
