@@ -403,6 +403,7 @@ nlohmann::json timing_json(const FlowTiming& t) {
           {"listed_pairs", t.listed_pairs},
           {"contacts", t.contacts},
           {"prefetch_partners", t.prefetch_partners},
+          {"partner_span_bytes", t.partner_span_bytes},
           {"thread_phase_seconds", phases}};
 }
 

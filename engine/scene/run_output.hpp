@@ -86,7 +86,8 @@ struct FlowTiming {
   // and those in contact, both blocks, so that costs per pair compare
   // between scenes.
   std::size_t listed_pairs = 0, contacts = 0;
-  bool prefetch_partners = false;  // DemSystem::prefetches_partners at the end
+  bool prefetch_partners = false;  // DemSystem::prefetches_partners at the end,
+  double partner_span_bytes = 0.0;  // and the span it weighed
   std::vector<StepPhases> phases;  // each thread's time in the parts of the timed steps
 };
 

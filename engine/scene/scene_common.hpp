@@ -62,6 +62,7 @@ FlowTiming time_steps(Sys& sys, std::uint64_t warmup, std::uint64_t steps) {
   t.particle_steps_per_second = double(t.particles) * double(steps) / t.seconds;
   t.rebuilds = sys.rebuilds() - builds0;
   t.prefetch_partners = sys.prefetches_partners();
+  t.partner_span_bytes = sys.partner_span_bytes();
   for (const auto* block : {&sys.pairs.small, &sys.pairs.large}) {
     t.listed_pairs += block->pairs.size();
     for (const auto& st : block->state) t.contacts += st.overlap > 0.0;
