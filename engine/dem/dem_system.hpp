@@ -594,9 +594,9 @@ class DemSystem {
   // these take more than half the L2 cache they are evicted before the
   // loop comes back to them, and the prefetch pays: measured (one thread,
   // bench/HISTORY.md 2026-12-24, late) the 70,416-bead incline (60 x 60 x
-  // 20.5 d, two planes ~0.9 MB) at 1.11x the rate with it (median of 6
-  // pairs in turn; 1.14-1.32x in pairs run side by side), the thin one
-  // (20 x 20 x 20.5 d, ~0.3 MB) at 0.94x (six pairs side by side: its extra
+  // 20.5 d, two planes 0.90 MB) at 1.13x the rate with it (1.08-1.32, six
+  // pairs in turn against the build before), the thin one (20 x 20 x
+  // 20.5 d, 0.28 MB) at 0.94x with it forced on (six pairs side by side: its extra
   // instructions, 14 % of the run's, for loads that hit the L2 anyway).
   // The cut at half the L2 lies between the two, and between the thin
   // bed's tiles 2 x 1 and 2 x 2, whose cost per particle-step jumped
