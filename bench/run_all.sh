@@ -113,9 +113,11 @@ trap 'rm -rf "$paired_dir"' EXIT
 gs_rate() {  # CASE STEPS THREADS: particle-steps a second of one granseg bench run
   [[ -r "$out/$1.data" ]] && ln -sf "$(cd "$out" && pwd)/$1.data" "$paired_dir/"
   granseg bench "$1" --out "$paired_dir" --steps "$2" --threads "$3" >/dev/null
-  local suffix=""
+  local suffix="" r
   (($3 > 1)) && suffix="-$3threads"
-  json_num "$paired_dir/$1-granseg$suffix.json" particle_steps_per_second
+  r=$(json_num "$paired_dir/$1-granseg$suffix.json" particle_steps_per_second)
+  echo "$1 $2 $3 $r" >>"$paired_dir/rates"  # every paired run's rate, for the projection
+  echo "$r"
 }
 lmp_rate() {  # CASE STEPS: the same of one LAMMPS run
   bash bench/run_lammps.sh "$out/$1.data" "$2" "$nprocs" >"$paired_dir/lammps.json"
@@ -295,16 +297,26 @@ thin=$(rate incline3d-thin-granseg)
   fi
   # Projection: the paper's thin 3D incline curve (experiments/sweeps/nath3d.toml,
   # one case per size ratio, each as long as experiments/incline3d/thin.toml),
-  # at the measured one-thread speed of incline3d-thin, two cases at a time,
-  # time step 2e-6 s (the default t_c = 1e-4 s over 50 steps per collision).
+  # at the one-thread speed of incline3d-thin, two cases at a time, time step
+  # 2e-6 s (the default t_c = 1e-4 s over 50 steps per collision). The speed
+  # is the median of every paired one-thread run of the thin bed at $steps
+  # steps (ten with five pairs), not (a)'s single run, which carries the
+  # host's state of its own minute (single runs moved the projection from
+  # 9.65 to 16.5 h within an hour, bench/HISTORY.md 2026-12-24, late).
   n_cases=$(awk -F'[][]' '/^"scene.size_ratio"/ { print split($2, a, ",") }' experiments/sweeps/nath3d.toml)
   duration=$(awk -F'= *' '/^duration/ { print $2 + 0; exit }' experiments/incline3d/thin.toml)
-  awk -v n="$n_cases" -v t="$duration" -v beads="$(rate incline3d-thin-granseg atoms)" -v r="$thin" -v c="$(nproc)" '
+  thin_median=$(awk -v s="$steps" '$1 == "incline3d-thin" && $2 == s && $3 == 1 && $4 != "" { print $4 }' \
+    "$paired_dir/rates" 2>/dev/null | LC_ALL=C sort -g | awk '{ v[NR] = $1 } END {
+      if (NR) printf "%.6g", NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }')
+  thin_runs=$(awk -v s="$steps" '$1 == "incline3d-thin" && $2 == s && $3 == 1 && $4 != ""' "$paired_dir/rates" 2>/dev/null | wc -l)
+  [[ -n $thin_median ]] || thin_median=$thin thin_runs=$([[ -n $thin ]] && echo 1 || echo 0)
+  awk -v n="$n_cases" -v t="$duration" -v beads="$(rate incline3d-thin-granseg atoms)" -v r="$thin_median" -v runs="$thin_runs" -v c="$(nproc)" '
     BEGIN {
       if (n == "" || t == "" || beads == "" || r == "") { print "  \"projection\": null"; exit }
       steps = t / 2e-6; hours = n * beads * steps / r / 3600 / (c < n ? c : n)
       printf "  \"projection\": {\"nath3d_cases\": %d, \"simulated_seconds_each\": %g, \"time_step\": 2e-6, ", n, t
-      printf "\"beads_each\": %d, \"wall_hours_on_this_machine\": %.3g, \"cases_at_a_time\": %d}\n", beads, hours, (c < n ? c : n)
+      printf "\"beads_each\": %d, \"one_thread_particle_steps_per_second\": %.6g, \"runs_behind_it\": %d, ", beads, r, runs
+      printf "\"wall_hours_on_this_machine\": %.3g, \"cases_at_a_time\": %d}\n", hours, (c < n ? c : n)
     }'
   printf '}\n'
 } >"$out/summary.json"
