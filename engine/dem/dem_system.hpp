@@ -465,10 +465,11 @@ class DemSystem {
   // The beads' split between threads (split_beads), for the force loop and
   // the integration: bead ranges own[t] and their first pairs first[t], made
   // at list build number `builds`; boundary[t]: the indices of thread t's
-  // pairs whose j another thread owns.
+  // pairs whose j another thread owns; boundary_beads[t]: those j, each once,
+  // in order.
   struct BeadSplit {
     std::vector<std::size_t> own, first;
-    std::vector<std::vector<std::uint32_t>> boundary;
+    std::vector<std::vector<std::uint32_t>> boundary, boundary_beads;
     std::size_t builds = std::size_t(-1);
   };
   BeadSplit split_;
@@ -1135,11 +1136,17 @@ class DemSystem {
                         small.pairs.begin();
     }
     split_.boundary.resize(T);
+    split_.boundary_beads.resize(T);
     for (int t = 0; t < T; ++t) {
       auto& list = split_.boundary[t];
       list.clear();
       for (std::size_t k = split_.first[t]; k < split_.first[t + 1]; ++k)
         if (small.pairs[k].j >= split_.own[t + 1]) list.push_back(std::uint32_t(k));
+      auto& beads = split_.boundary_beads[t];
+      beads.clear();
+      for (auto k : list) beads.push_back(small.pairs[k].j);
+      std::sort(beads.begin(), beads.end());
+      beads.erase(std::unique(beads.begin(), beads.end()), beads.end());
     }
     split_.builds = pairs.builds;
   }
@@ -1200,13 +1207,47 @@ class DemSystem {
     boundary_pair_forces(t, correct_crossings);
   }
   // Thread t's beads' forces zeroed and its pairs among its own beads: they
-  // read only beads that it integrates itself.
+  // read only beads that it integrates itself. The boundary pass after it
+  // reads beads that another core has just kicked and drifted, whose lines
+  // it waited on from that core's cache one miss at a time; so the own
+  // pairs run in own_pass_slices runs of whole rows (f[i] is added once per
+  // row, so positions and forces are bitwise those of one run; the energy
+  // accounts are summed per run), each after prefetching the next slice of
+  // the boundary beads' lines, and the transfers overlap the own pass.
+  // Measured on the thin incline, two threads, 5,000 steps, six rounds in
+  // turn: 35.15 against 33.2 M particle-steps/s (medians; 1.06x), thread
+  // 0's forces 0.815 against 0.89 s; 4 and 8 slices 1.03x and 1.05x, all
+  // at once before the pass 1.01x (bench/HISTORY.md, 2026-12-25).
+  static constexpr std::size_t own_pass_slices = 16;
   void own_pair_forces(int t, bool correct_crossings) {
     Workspace& ws = workspaces_[t];
     ws.spill.clear();  // read by the other threads after the last step's forces
     ws.impulses.clear();
     zero_forces(split_.own[t], split_.own[t + 1]);
-    block_forces(pairs.small, correct_crossings, split_.first[t], split_.first[t + 1], split_.own[t + 1], ws, OwnPairs{});
+    const auto& listed = pairs.small.pairs;
+    const auto& beads = split_.boundary_beads[t];
+    const std::size_t from = split_.first[t], to = split_.first[t + 1];
+    const std::size_t slices = beads.empty() ? 1 : own_pass_slices;
+    std::size_t q = from, prefetched = 0;
+    for (std::size_t s = 1; s <= slices && q < to; ++s) {
+      for (const std::size_t upto = beads.size() * s / slices; prefetched < upto; ++prefetched)
+        prefetch_read_lines(beads[prefetched]);
+      std::size_t end = s == slices ? to : std::max(q, from + (to - from) * s / slices);
+      while (end < to && end > from && listed[end].i == listed[end - 1].i) ++end;  // rows stay whole
+      block_forces(pairs.small, correct_crossings, q, end, split_.own[t + 1], ws, OwnPairs{});
+      q = end;
+    }
+  }
+  // The lines of bead j that a pair's distance test and gather read.
+  void prefetch_read_lines(std::uint32_t j) const {
+    __builtin_prefetch(p.x.data() + j);
+    __builtin_prefetch(p.radius.data() + j);
+    __builtin_prefetch(p.inv_mass.data() + j);
+    __builtin_prefetch(vp_.data() + j);
+    if constexpr (Friction) {
+      __builtin_prefetch(p.v.data() + j);
+      __builtin_prefetch(p.w.data() + j);
+    }
   }
   // Thread t's pairs whose j another thread owns (and integrates).
   void boundary_pair_forces(int t, bool correct_crossings) {
