@@ -22,7 +22,7 @@
 #     scale, ~70,000): CASE-lammps.json, and CASE.json with both and the
 #     ratio of these single runs (the target is (b)'s);
 # (e) results/bench/summary.json: the targets' ratios with their pairs'
-#     least and greatest, the machine (processor family, model, SIMD
+#     least and greatest (every paired run's rate in results/bench/paired-runs.txt), the machine (processor family, model, SIMD
 #     extensions: the contact law has an AVX-512F clone; the core-to-core
 #     latency) and the revision,
 #     and the projected wall time of the paper's thin 3D incline curve
@@ -110,18 +110,26 @@ pairs=${BENCH_PAIRS:-5}
 scale_steps=$(((steps + 4) / 5))
 paired_dir=$(mktemp -d "${TMPDIR:-/tmp}/granseg-bench-pairs.XXXXXX")
 trap 'rm -rf "$paired_dir"' EXIT
+# Every paired run's rate in the order run, kept beside summary.json so that
+# a ratio can be read back to its runs: "CASE STEPS THREADS RATE" (granseg)
+# and "lammps:CASE STEPS NPROCS RATE".
+rates="$out/paired-runs.txt"
+: >"$rates"
 gs_rate() {  # CASE STEPS THREADS: particle-steps a second of one granseg bench run
   [[ -r "$out/$1.data" ]] && ln -sf "$(cd "$out" && pwd)/$1.data" "$paired_dir/"
   granseg bench "$1" --out "$paired_dir" --steps "$2" --threads "$3" >/dev/null
   local suffix="" r
   (($3 > 1)) && suffix="-$3threads"
   r=$(json_num "$paired_dir/$1-granseg$suffix.json" particle_steps_per_second)
-  echo "$1 $2 $3 $r" >>"$paired_dir/rates"  # every paired run's rate, for the projection
+  echo "$1 $2 $3 $r" >>"$rates"
   echo "$r"
 }
 lmp_rate() {  # CASE STEPS: the same of one LAMMPS run
   bash bench/run_lammps.sh "$out/$1.data" "$2" "$nprocs" >"$paired_dir/lammps.json"
-  json_num "$paired_dir/lammps.json" particle_steps_per_second
+  local r
+  r=$(json_num "$paired_dir/lammps.json" particle_steps_per_second)
+  echo "lammps:$1 $2 $nprocs $r" >>"$rates"
+  echo "$r"
 }
 paired_ratio() {  # 'RATE_A' 'RATE_B': "median least greatest" of A/B over $pairs pairs run in turn
   local k r=""
@@ -306,9 +314,9 @@ thin=$(rate incline3d-thin-granseg)
   n_cases=$(awk -F'[][]' '/^"scene.size_ratio"/ { print split($2, a, ",") }' experiments/sweeps/nath3d.toml)
   duration=$(awk -F'= *' '/^duration/ { print $2 + 0; exit }' experiments/incline3d/thin.toml)
   thin_median=$(awk -v s="$steps" '$1 == "incline3d-thin" && $2 == s && $3 == 1 && $4 != "" { print $4 }' \
-    "$paired_dir/rates" 2>/dev/null | LC_ALL=C sort -g | awk '{ v[NR] = $1 } END {
+    "$rates" 2>/dev/null | LC_ALL=C sort -g | awk '{ v[NR] = $1 } END {
       if (NR) printf "%.6g", NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }')
-  thin_runs=$(awk -v s="$steps" '$1 == "incline3d-thin" && $2 == s && $3 == 1 && $4 != ""' "$paired_dir/rates" 2>/dev/null | wc -l)
+  thin_runs=$(awk -v s="$steps" '$1 == "incline3d-thin" && $2 == s && $3 == 1 && $4 != ""' "$rates" 2>/dev/null | wc -l)
   [[ -n $thin_median ]] || thin_median=$thin thin_runs=$([[ -n $thin ]] && echo 1 || echo 0)
   awk -v n="$n_cases" -v t="$duration" -v beads="$(rate incline3d-thin-granseg atoms)" -v r="$thin_median" -v runs="$thin_runs" -v c="$(nproc)" '
     BEGIN {
