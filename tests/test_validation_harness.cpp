@@ -116,6 +116,32 @@ BOOST_AUTO_TEST_CASE(every_claim_of_the_shipped_tiers_has_its_reference) {
     for (const Claim& c : claims(t)) BOOST_TEST(refs.count(c.reference_id) == 1u, c.id << " -> " << c.reference_id);
 }
 
+// A make bench result counts at the median of its case's one-thread paired
+// runs of as many steps (paired-runs.txt), as make bench's own projection
+// does, and at its single run's rate where there are none.
+BOOST_AUTO_TEST_CASE(bench_throughput_is_the_median_of_its_paired_runs) {
+  const fs::path dir = fs::temp_directory_path() / "granseg_bench_throughput";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  write(dir / "incline3d-thin-granseg.json",
+        R"({"case":"incline3d-thin","threads":1,"steps":5000,"atoms":7824,"particle_steps_per_second":1e7})");
+  const std::string scenes = (fs::path(GRANSEG_REFERENCE_DIR).parent_path() / "experiments/bench").string();
+  const auto single = measured_throughputs({}, dir.string(), scenes);
+  BOOST_REQUIRE_EQUAL(single.size(), 1u);
+  BOOST_TEST(single[0].rate == 1e7);
+  BOOST_TEST(single[0].source == "bench incline3d-thin");
+  write(dir / "paired-runs.txt",
+        "incline3d-thin 5000 2 9e7\nincline3d-thin 5000 1 4e7\nincline3d-thin 1000 1 9e7\n"
+        "lammps:incline3d-thin 5000 1 9e7\nincline3d-thin 5000 1 2e7\nincline3d-thin 5000 1 3e7\n"
+        "incline3d-thin 5000 1\n");
+  const auto paired = measured_throughputs({}, dir.string(), scenes);
+  BOOST_REQUIRE_EQUAL(paired.size(), 1u);
+  BOOST_TEST(paired[0].rate == 3e7);
+  BOOST_TEST(paired[0].source == "bench incline3d-thin (median of 3 paired runs)");
+  BOOST_TEST(paired[0].particles == 7824u);
+  fs::remove_all(dir);
+}
+
 // A sweep of two cases, one of them of record: that case is measured (its
 // wall time), the other projected at the recorded run's throughput; a run of
 // another scene (one key differs) is not taken for a case; without a

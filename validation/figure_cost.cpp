@@ -7,6 +7,8 @@
 #include <functional>
 #include <queue>
 #include <set>
+#include <sstream>
+#include <utility>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -99,6 +101,27 @@ double makespan(std::vector<double> jobs, int cores) {
 
 std::string hours(double h) { return h <= 0 ? "0" : h < 10 ? fmt::format("{:.2f}", h) : fmt::format("{:.0f}", h); }
 
+// The median rate of the one-thread paired runs of `name` at `steps` steps
+// that make bench kept in bench_dir/paired-runs.txt ("CASE STEPS THREADS
+// RATE" lines), and how many there were (0: none, or no file).
+std::pair<double, std::size_t> paired_median(const fs::path& bench_dir, const std::string& name, long steps) {
+  std::ifstream in(bench_dir / "paired-runs.txt");
+  std::vector<double> rates;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string c;
+    long st = 0, threads = 0;
+    double rate = 0.0;
+    if (row >> c >> st >> threads >> rate && c == name && st == steps && threads == 1 && rate > 0)
+      rates.push_back(rate);
+  }
+  if (rates.empty()) return {0.0, 0};
+  std::sort(rates.begin(), rates.end());
+  const std::size_t n = rates.size();
+  return {n % 2 ? rates[n / 2] : 0.5 * (rates[n / 2 - 1] + rates[n / 2]), n};
+}
+
 }  // namespace
 
 std::vector<Throughput> measured_throughputs(const std::vector<RecordedRun>& record, const std::string& bench_dir,
@@ -128,8 +151,12 @@ std::vector<Throughput> measured_throughputs(const std::vector<RecordedRun>& rec
       const SceneDescription bench_scene = load_scene(scene.string());
       if (name.ends_with("-none") || bench_scene.tracers.count > 0 || bench_scene.tracers.volume_fraction > 0) continue;
       const nlohmann::json resolved = resolved_scene_json(bench_scene);
-      out.push_back({kind_of(resolved), model_of(resolved), j["particle_steps_per_second"].get<double>(),
-                     j.value("atoms", std::size_t(0)), "bench " + name});
+      // The median of the case's paired runs where make bench made some (as
+      // its own projection does): a single run carries its minute of the host.
+      const auto [median, runs] = paired_median(bench_dir, name, j.value("steps", 0L));
+      const double rate = runs ? median : j["particle_steps_per_second"].get<double>();
+      const std::string source = runs ? fmt::format("bench {} (median of {} paired runs)", name, runs) : "bench " + name;
+      out.push_back({kind_of(resolved), model_of(resolved), rate, j.value("atoms", std::size_t(0)), source});
     } catch (const std::exception&) {
       // Not a benchmark result of this code (or a half-written one): not a measurement.
     }

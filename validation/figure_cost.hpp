@@ -50,7 +50,8 @@ struct SweepCost {
 // resolved scene says run.threads = 1 (older summaries do not say, and are
 // not used), and the one-thread benchmarks in bench_dir (CASE-granseg.json
 // of make bench, kind read from experiments/bench/CASE.toml) other than the
-// large-tracer cases.
+// large-tracer cases, each at the median of its one-thread paired runs of as
+// many steps where bench_dir/paired-runs.txt has some, else at its own rate.
 std::vector<Throughput> measured_throughputs(const std::vector<RecordedRun>& record, const std::string& bench_dir,
                                              const std::string& bench_scenes_dir);
 
