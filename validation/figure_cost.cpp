@@ -16,6 +16,7 @@
 #include "io/checkpoint.hpp"
 #include "io/scene_file.hpp"
 #include "io/sweep_file.hpp"
+#include "observables/series_analysis.hpp"
 #include "scene/planned_size.hpp"
 
 namespace granseg::validation {
@@ -117,9 +118,7 @@ std::pair<double, std::size_t> paired_median(const fs::path& bench_dir, const st
       rates.push_back(rate);
   }
   if (rates.empty()) return {0.0, 0};
-  std::sort(rates.begin(), rates.end());
-  const std::size_t n = rates.size();
-  return {n % 2 ? rates[n / 2] : 0.5 * (rates[n / 2 - 1] + rates[n / 2]), n};
+  return {median_of(rates), rates.size()};
 }
 
 }  // namespace

@@ -1211,13 +1211,14 @@ class DemSystem {
   // reads beads that another core has just kicked and drifted, whose lines
   // it waited on from that core's cache one miss at a time; so the own
   // pairs run in own_pass_slices runs of whole rows (f[i] is added once per
-  // row, so positions and forces are bitwise those of one run; the energy
-  // accounts are summed per run), each after prefetching the next slice of
-  // the boundary beads' lines, and the transfers overlap the own pass.
-  // Measured on the thin incline, two threads, 5,000 steps, six rounds in
-  // turn: 35.15 against 33.2 M particle-steps/s (medians; 1.06x), thread
-  // 0's forces 0.815 against 0.89 s; 4 and 8 slices 1.03x and 1.05x, all
-  // at once before the pass 1.01x (bench/HISTORY.md, 2026-12-25).
+  // row, so positions and forces are bitwise those of a single pass; the
+  // energy accounts are summed per run), each after prefetching the next
+  // slice of the boundary beads' lines, and the transfers overlap the own
+  // pass. Measured on the thin incline, two threads, 5,000 steps, six
+  // rounds in turn: 35.33 against 33.66 M particle-steps/s (medians;
+  // 1.05x), thread 0's forces 0.80-0.83 against 0.87-0.88 s; 4 and 8
+  // slices 1.03x and 1.05x in an earlier set (16: 1.06x), all at once
+  // before the pass 1.01x (bench/HISTORY.md, 2026-12-25).
   static constexpr std::size_t own_pass_slices = 16;
   void own_pair_forces(int t, bool correct_crossings) {
     Workspace& ws = workspaces_[t];

@@ -15,17 +15,6 @@ namespace {
 
 constexpr double nan_v = std::numeric_limits<double>::quiet_NaN();
 
-// Median of a non-empty copy (averages the two middle values for even sizes).
-double median_of(std::vector<double> v) {
-  const std::size_t n = v.size();
-  const std::size_t mid = n / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
-  const double upper = v[mid];
-  if (n % 2 == 1) return upper;
-  const double lower = *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid));
-  return 0.5 * (lower + upper);
-}
-
 // First index i >= from with direction * (z[i] - level) >= 0, i.e. the first
 // sample at or beyond `level` when moving in `direction` (+1 rising, -1 sinking).
 std::optional<std::size_t> first_passage(std::span<const double> z, double level, double direction,
@@ -37,6 +26,16 @@ std::optional<std::size_t> first_passage(std::span<const double> z, double level
 }
 
 }  // namespace
+
+double median_of(std::vector<double> v) {
+  const std::size_t n = v.size();
+  const std::size_t mid = n / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  const double upper = v[mid];
+  if (n % 2 == 1) return upper;
+  const double lower = *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid));
+  return 0.5 * (lower + upper);
+}
 
 // ---------------------------------------------------------------------------
 

@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <optional>
 #include <span>
+#include <vector>
 
 namespace granseg {
 
@@ -49,6 +50,9 @@ struct MeanStd {
 };
 // Mean and sample (n - 1, Bessel-corrected) standard deviation; two-pass.
 MeanStd mean_std(std::span<const double> y);
+
+// Median of a non-empty vector (the two middle values averaged for even sizes).
+double median_of(std::vector<double> v);
 
 struct LinearFit {
   double slope = 0.0;         // b of y = a + b x; NaN when n < 2 or all x equal
