@@ -6,20 +6,22 @@
 # (a) granseg bench CASE for each DEM case of experiments/bench/, edmd-hs (and -rough), fill-incline3d and fill-tumbler2d:
 #     results/bench/CASE-granseg.json (the incline cases also keep their
 #     settled bed as results/bench/CASE.data, prepared once; incline3d-scale's
-#     is incline3d-thin's repeated 3 x 3 by `granseg tile`, and a CASE-none's
+#     is incline3d-thin's repeated 3 x 3 by `granseg tile`, incline3d-thick-scale's
+#     incline3d-thick's repeated 2 x 2, and a CASE-none's
 #     is CASE's without its tracer);
 # (b) the ratios the performance targets are stated in, each the median of
 #     BENCH_PAIRS pairs of runs made in turn (tracer case over its -none twin,
-#     two threads over one, the 70,416-bead bed over the thin one (granseg,
-#     then LAMMPS on the same beds), granseg
+#     two threads over one, the 70,416-bead bed and the 40d x 40d x 37d one
+#     over the thin one (granseg, then LAMMPS on the same beds), granseg
 #     over LAMMPS gran/hooke/history on the same data file);
 # (c) the thin incline with 2 threads: CASE-granseg-2threads.json, with each
 #     thread's time in the parts of the step; and how long a cache line
 #     takes from one core to the other (core-latency-granseg-2threads.json);
 #     one core's memory bandwidth by array size around the 70k-over-8k
 #     pairs of (b) (memory-before-granseg.json, memory-after-granseg.json);
-# (d) LAMMPS on the two constant-stiffness inclines (thin, ~7,800 beads;
-#     scale, ~70,000): CASE-lammps.json, and CASE.json with both and the
+# (d) LAMMPS on the constant-stiffness inclines (thin, ~7,800 beads;
+#     scale, ~70,000; thick-scale, issue 8's 40d x 40d x 37d, ~62,000):
+#     CASE-lammps.json, and CASE.json with both and the
 #     ratio of these single runs (the target is (b)'s);
 # (e) results/bench/summary.json: the targets' ratios with their pairs'
 #     least and greatest (every paired run's rate in results/bench/paired-runs.txt), the machine (processor family, model, SIMD
@@ -46,7 +48,10 @@ nprocs=${LAMMPS_NPROCS:-1}
 # incline3d-thin first: incline3d-scale is its bed repeated 3 x 3; a tracer
 # case before its -none twin, which is its bed without the tracer (C-locale order).
 cases=${BENCH_CASES:-incline3d-thin $(cd experiments/bench && ls *.toml | sed 's/\.toml$//' | grep -vx incline3d-thin | LC_ALL=C sort | tr '\n' ' ')}
-lammps_cases="incline3d-thin incline3d-scale"
+lammps_cases="incline3d-thin incline3d-scale incline3d-thick-scale"
+# Beds made by repeating another case's settled bed (`granseg tile`):
+# settling 60,000-70,000 beads from random placement takes hours here.
+declare -A tiled_from=([incline3d-scale]="incline3d-thin 3 3" [incline3d-thick-scale]="incline3d-thick 2 2")
 mkdir -p "$out"
 
 # First number stored under "KEY" in a JSON file (flat keys, as our files are).
@@ -78,8 +83,9 @@ drop_tracers() {
 echo "== (a) granseg, one thread, $steps steps per DEM case"
 for c in $cases; do
   echo "-- $c"
-  if [[ $c == incline3d-scale && ! -e "$out/$c.data" && -e "$out/incline3d-thin.data" ]]; then
-    granseg tile "$out/incline3d-thin.data" --times 3 3 --out "$out/$c.data"
+  if [[ -n ${tiled_from[$c]:-} && ! -e "$out/$c.data" ]]; then
+    read -r base nx ny <<<"${tiled_from[$c]}"
+    [[ -e "$out/$base.data" ]] && granseg tile "$out/$base.data" --times "$nx" "$ny" --out "$out/$c.data"
   fi
   if [[ $c == *-none && -e "$out/${c%-none}.data" ]]; then
     drop_tracers "$out/${c%-none}.data" "$out/$c.data"
@@ -151,6 +157,7 @@ echo "== (b) paired runs, $pairs pairs each"
 echo "-- tracer cost: cost per particle-step of each tracer case over its -none twin"
 none="null null null"
 ratio20=$none ratio60=$none two_threads=$none size_cost=$none lammps_size_cost=$none thin_lammps=$none scale_lammps=$none
+thick_size_cost=$none lammps_thick_size_cost=$none
 have_data incline3d-ratio20 incline3d-ratio20-none &&
   ratio20=$(paired_ratio "gs_rate incline3d-ratio20-none $steps 1" "gs_rate incline3d-ratio20 $steps 1")
 have_data incline2d-ratio60 incline2d-ratio60-none &&
@@ -179,6 +186,14 @@ if command -v "${LMP:-lmp}" >/dev/null 2>&1 && have_data incline3d-thin incline3
   echo "LAMMPS: $lammps_size_cost"
 fi
 memory_probe memory-after
+echo "-- the same, incline3d-thick-scale (issue 8's 40d x 40d x 37d) over incline3d-thin"
+have_data incline3d-thin incline3d-thick-scale &&
+  thick_size_cost=$(paired_ratio "gs_rate incline3d-thin $scale_steps 1" "gs_rate incline3d-thick-scale $scale_steps 1")
+echo "granseg: $thick_size_cost"
+if command -v "${LMP:-lmp}" >/dev/null 2>&1 && have_data incline3d-thin incline3d-thick-scale; then
+  lammps_thick_size_cost=$(paired_ratio "lmp_rate incline3d-thin $scale_steps" "lmp_rate incline3d-thick-scale $scale_steps")
+  echo "LAMMPS: $lammps_thick_size_cost"
+fi
 if command -v "${LMP:-lmp}" >/dev/null 2>&1; then
   echo "-- granseg over LAMMPS, one core: incline3d-thin, then incline3d-scale ($scale_steps steps)"
   have_data incline3d-thin &&
@@ -262,6 +277,11 @@ thin=$(rate incline3d-thin-granseg)
   printf '    "memory_per_bead_kb": {"granseg": %s, "lammps": %s},\n' \
     "$(per_bead_kb incline3d-thin-granseg incline3d-scale-granseg)" \
     "$(per_bead_kb incline3d-thin-lammps incline3d-scale-lammps)"
+  printf '    "cost_per_particle_step_40x40x37d_over_8k": %s,\n' "$(median_of "$thick_size_cost")"
+  printf '    "lammps_cost_per_particle_step_40x40x37d_over_8k": %s,\n' "$(median_of "$lammps_thick_size_cost")"
+  printf '    "memory_per_bead_kb_40x40x37d": {"granseg": %s, "lammps": %s},\n' \
+    "$(per_bead_kb incline3d-thin-granseg incline3d-thick-scale-granseg)" \
+    "$(per_bead_kb incline3d-thin-lammps incline3d-thick-scale-lammps)"
   printf '    "fill_incline3d_dem_over_hybrid_wall_time_target_5": %s,\n' "$(or_null fill-incline3d-granseg wall_ratio_dem_over_hybrid)"
   printf '    "fill_tumbler2d_dem_over_hybrid_wall_time_target_5": %s,\n' "$(or_null fill-tumbler2d-granseg wall_ratio_dem_over_hybrid)"
   printf '    "edmd_hs_over_smallenburg_1.1e6": %s\n  },\n' "$(ratio "$(rate edmd-hs-granseg collisions_per_second)" 1.1e6)"
@@ -273,7 +293,9 @@ thin=$(rate incline3d-thin-granseg)
   printf '"ratio20_3d_cost_per_particle_step_over_no_tracer": %s, ' "$(range_of "$ratio20")"
   printf '"ratio60_2d_cost_per_particle_step_over_no_tracer": %s, ' "$(range_of "$ratio60")"
   printf '"cost_per_particle_step_70k_over_8k": %s, ' "$(range_of "$size_cost")"
-  printf '"lammps_cost_per_particle_step_70k_over_8k": %s}},\n' "$(range_of "$lammps_size_cost")"
+  printf '"lammps_cost_per_particle_step_70k_over_8k": %s, ' "$(range_of "$lammps_size_cost")"
+  printf '"cost_per_particle_step_40x40x37d_over_8k": %s, ' "$(range_of "$thick_size_cost")"
+  printf '"lammps_cost_per_particle_step_40x40x37d_over_8k": %s}},\n' "$(range_of "$lammps_thick_size_cost")"
   # One core's triad bandwidth [GB/s] by array size, just before and after
   # the 70k-over-8k pairs (granseg's, then LAMMPS's): the ratios are read
   # beside it.
