@@ -46,7 +46,8 @@ out=${BENCH_OUT:-results/bench}
 steps=${BENCH_STEPS:-5000}
 nprocs=${LAMMPS_NPROCS:-1}
 # incline3d-thin first: incline3d-scale is its bed repeated 3 x 3; a tracer
-# case before its -none twin, which is its bed without the tracer (C-locale order).
+# case before its -none twin, which is its bed without the tracer, and
+# incline3d-thick before incline3d-thick-scale, its tile (C-locale order).
 cases=${BENCH_CASES:-incline3d-thin $(cd experiments/bench && ls *.toml | sed 's/\.toml$//' | grep -vx incline3d-thin | LC_ALL=C sort | tr '\n' ' ')}
 lammps_cases="incline3d-thin incline3d-scale incline3d-thick-scale"
 # Beds made by repeating another case's settled bed (`granseg tile`):
