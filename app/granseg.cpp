@@ -527,7 +527,7 @@ int bench_command(const std::string& name, const std::string& out_dir, std::uint
                  {"one_way_ns_greatest", r.one_way_ns_max}});
     return 0;
   }
-  if (name == "memory") {  // a fixed length: four sizes, 5 rounds of about 1 GB each, some 2 s here
+  if (name == "memory") {  // a fixed length: four sizes, 5 rounds of about 1 GB each, and six chases; some 4 s here
     nlohmann::json sizes = nlohmann::json::array();
     std::string line = "memory (triad, one core, median of 5 rounds):";
     for (const std::size_t mib : {3, 24, 96, 768}) {
@@ -540,10 +540,29 @@ int bench_command(const std::string& name, const std::string& out_dir, std::uint
                        {"rounds", t.rounds}});
       line += fmt::format(" {} MiB {:.1f} GB/s;", mib, t.gb_per_s_median);
     }
+    // Pages any TLB holds, and twice the 4,096 entries of this host's
+    // (memory_bandwidth.hpp).
+    nlohmann::json chases = nlohmann::json::array();
+    line += " page chase:";
+    for (const std::size_t pages : {1024, 8192}) {
+      const PageChase c = measure_page_chase(pages, 5000000);
+      chases.push_back({{"pages", pages},
+                        {"packed_ns", c.packed_ns},
+                        {"small_pages_ns", c.small_pages_ns},
+                        {"huge_advised_ns", c.huge_advised_ns}});
+      line += fmt::format(" {} pages {:.1f} ns ({:.1f} huge advised, {:.1f} packed);", pages, c.small_pages_ns,
+                          c.huge_advised_ns, c.packed_ns);
+    }
     std::cerr << line << "\n";
     // Flat keys too, for bench/run_all.sh (which reads the first number under a key).
-    nlohmann::json js = {{"triad", sizes}};
+    nlohmann::json js = {{"triad", sizes}, {"page_chase", chases}};
     for (const auto& e : sizes) js[fmt::format("triad_{}mib_gb_per_s", e["mib"].get<std::size_t>())] = e["gb_per_s"];
+    for (const auto& e : chases) {
+      const std::size_t pages = e["pages"];
+      js[fmt::format("page_chase_{}_pages_ns", pages)] = e["small_pages_ns"];
+      js[fmt::format("page_chase_{}_pages_huge_advised_ns", pages)] = e["huge_advised_ns"];
+      js[fmt::format("page_chase_{}_lines_packed_ns", pages)] = e["packed_ns"];
+    }
     write_bench(out_dir, name, 1, js);
     return 0;
   }

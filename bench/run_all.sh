@@ -313,6 +313,22 @@ thin=$(rate incline3d-thin-granseg)
     sep=", "
   done
   printf '},\n'
+  # And a step of a chase through one line a page [ns], within the TLB's
+  # reach (1,024 pages) and beyond it (8,192), in 4 KiB pages and advised
+  # for huge ones: what a page the TLB does not hold costs (app/memory_bandwidth.hpp).
+  printf '  "memory_page_chase_ns_around_size_cost": {'
+  sep=""
+  for when in before after; do
+    printf '%s"%s": {' "$sep" "$when"
+    sep2=""
+    for key in 1024_pages 8192_pages 8192_pages_huge_advised 8192_lines_packed; do
+      printf '%s"%s": %s' "$sep2" "$key" "$(or_null "memory-$when-granseg" "page_chase_${key}_ns")"
+      sep2=", "
+    done
+    printf '}'
+    sep=", "
+  done
+  printf '},\n'
   # Where the two threads' time went (granseg bench's thread_phase_seconds,
   # summed over the threads): the share spent waiting at the step's two
   # barriers, and in the list rebuild (its pair search shared, the rest one thread's).

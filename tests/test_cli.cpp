@@ -569,9 +569,9 @@ BOOST_AUTO_TEST_CASE(pack_refuses_bad_options) {
   BOOST_TEST(!fs::exists(vtp));
 }
 
-// bench/run_all.sh reads triad_<size>mib_gb_per_s around its 70k-over-8k
-// pairs: four sizes, each its three arrays' bytes and a finite bandwidth
-// within its rounds' least and greatest.
+// bench/run_all.sh reads triad_<size>mib_gb_per_s and page_chase_<n>_pages_ns
+// around its 70k-over-8k pairs: four sizes, each its three arrays' bytes and
+// a finite bandwidth within its rounds' least and greatest.
 BOOST_AUTO_TEST_CASE(memory_probe_writes_the_triad_bandwidth_of_each_size) {
   const fs::path out = work / "memory";
   const auto r = granseg("bench memory --out " + out.string());
@@ -587,6 +587,22 @@ BOOST_AUTO_TEST_CASE(memory_probe_writes_the_triad_bandwidth_of_each_size) {
     BOOST_TEST(t.at("gb_per_s_least").get<double>() <= rate);
     BOOST_TEST(t.at("gb_per_s_greatest").get<double>() >= rate);
     BOOST_TEST(js.at(fmt::format("triad_{}mib_gb_per_s", mib)).get<double>() == rate);
+  }
+  // And the page chase at 1,024 and 8,192 pages, each of its three layouts
+  // a finite time a step, under its flat keys too.
+  BOOST_TEST_REQUIRE(js.at("page_chase").size() == 2u);
+  for (const auto& c : js.at("page_chase")) {
+    const std::size_t pages = c.at("pages");
+    BOOST_TEST((pages == 1024u || pages == 8192u), "pages " << pages);
+    for (const char* key : {"packed_ns", "small_pages_ns", "huge_advised_ns"}) {
+      const double ns = c.at(key);
+      BOOST_TEST((std::isfinite(ns) && ns > 0.0), key << " " << ns);
+    }
+    BOOST_TEST(js.at(fmt::format("page_chase_{}_pages_ns", pages)).get<double>() == c.at("small_pages_ns").get<double>());
+    BOOST_TEST(js.at(fmt::format("page_chase_{}_pages_huge_advised_ns", pages)).get<double>() ==
+               c.at("huge_advised_ns").get<double>());
+    BOOST_TEST(js.at(fmt::format("page_chase_{}_lines_packed_ns", pages)).get<double>() ==
+               c.at("packed_ns").get<double>());
   }
 }
 
