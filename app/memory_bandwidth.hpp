@@ -13,10 +13,10 @@
 // lines packed together (so the caches hold both alike), at a number of
 // pages that any TLB holds and one beyond this host's 4,096 entries, with
 // the memory mapped in 4 KiB pages and advised for huge pages. On this
-// host's virtual machines the second costs the first's (2026-12-25: 58 ns
-// a page either way at 8,192 pages, 8 ns at 2,048), the guest's huge pages
-// lying on the host's 4 KiB ones: the larger beds' 30-45 MB span 8,000-
-// 11,000 pages, the thin incline's 3.5 MB fewer than 1,000.
+// host's virtual machines the huge pages, though granted, change nothing
+// (2026-12-25: 55 ns a page either way at 8,192 pages, 6 ns at 2,048): the
+// guest's huge pages lie on the host's 4 KiB ones. The larger beds' 30-45
+// MB span 8,000-11,000 pages, the thin incline's 3.5 MB fewer than 1,000.
 #pragma once
 
 #include <cstddef>
