@@ -249,6 +249,26 @@ done
 echo "== (e) $out/summary.json"
 rate() { [[ -r "$out/$1.json" ]] && json_num "$out/$1.json" "${2:-particle_steps_per_second}" || true; }
 or_null() { local v; v=$(rate "$@"); echo "${v:-null}"; }
+# NAME LABEL KEY VALUES...: "NAME": {"before": {...}, "after": {...}}, each
+# VALUE's entry labelled LABEL and read from memory-before/-after-granseg.json
+# under KEY (printf formats of the value).
+memory_around() {
+  local name=$1 label=$2 key=$3 when value sep="" sep2
+  shift 3
+  printf '  "%s": {' "$name"
+  for when in before after; do
+    printf '%s"%s": {' "$sep" "$when"
+    sep2=""
+    for value in "$@"; do
+      # shellcheck disable=SC2059  # the formats are the caller's
+      printf '%s"%s": %s' "$sep2" "$(printf "$label" "$value")" "$(or_null "memory-$when-granseg" "$(printf "$key" "$value")")"
+      sep2=", "
+    done
+    printf '}'
+    sep=", "
+  done
+  printf '},\n'
+}
 per_bead_kb() {  # peak-memory slope between the thin and the scale incline [KiB per bead]
   local a b
   a=$(rate "$1" peak_rss_kb) b=$(rate "$2" peak_rss_kb)
@@ -299,36 +319,13 @@ thin=$(rate incline3d-thin-granseg)
   printf '"lammps_cost_per_particle_step_40x40x37d_over_8k": %s}},\n' "$(range_of "$lammps_thick_size_cost")"
   # One core's triad bandwidth [GB/s] by array size, just before and after
   # the 70k-over-8k pairs (granseg's, then LAMMPS's): the ratios are read
-  # beside it.
-  printf '  "memory_triad_gb_per_s_around_size_cost": {'
-  sep=""
-  for when in before after; do
-    printf '%s"%s": {' "$sep" "$when"
-    sep2=""
-    for mib in 3 24 96 768; do
-      printf '%s"%s_mib": %s' "$sep2" "$mib" "$(or_null "memory-$when-granseg" "triad_${mib}mib_gb_per_s")"
-      sep2=", "
-    done
-    printf '}'
-    sep=", "
-  done
-  printf '},\n'
-  # And a step of a chase through one line a page [ns], within the TLB's
-  # reach (1,024 pages) and beyond it (8,192), in 4 KiB pages and advised
-  # for huge ones: what a page the TLB does not hold costs (app/memory_bandwidth.hpp).
-  printf '  "memory_page_chase_ns_around_size_cost": {'
-  sep=""
-  for when in before after; do
-    printf '%s"%s": {' "$sep" "$when"
-    sep2=""
-    for key in 1024_pages 8192_pages 8192_pages_huge_advised 8192_lines_packed; do
-      printf '%s"%s": %s' "$sep2" "$key" "$(or_null "memory-$when-granseg" "page_chase_${key}_ns")"
-      sep2=", "
-    done
-    printf '}'
-    sep=", "
-  done
-  printf '},\n'
+  # beside it. And a step of a chase through one line a page [ns], within
+  # the TLB's reach (1,024 pages) and beyond it (8,192), in 4 KiB pages and
+  # advised for huge ones: what a page the TLB does not hold costs
+  # (app/memory_bandwidth.hpp).
+  memory_around memory_triad_gb_per_s_around_size_cost '%s_mib' 'triad_%smib_gb_per_s' 3 24 96 768
+  memory_around memory_page_chase_ns_around_size_cost '%s' 'page_chase_%s_ns' \
+    1024_pages 8192_pages 8192_pages_huge_advised 8192_lines_packed
   # Where the two threads' time went (granseg bench's thread_phase_seconds,
   # summed over the threads): the share spent waiting at the step's two
   # barriers, and in the list rebuild (its pair search shared, the rest one thread's).
