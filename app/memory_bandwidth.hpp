@@ -16,7 +16,7 @@
 // host's virtual machines the huge pages, though granted, change nothing
 // (2026-12-25: 55 ns a page either way at 8,192 pages, 6 ns at 2,048): the
 // guest's huge pages lie on the host's 4 KiB ones. The larger beds' 30-45
-// MB span 8,000-11,000 pages, the thin incline's 3.5 MB fewer than 1,000.
+// MB span 7,300-11,000 pages, the thin incline's 3.5 MB fewer than 1,000.
 #pragma once
 
 #include <cstddef>

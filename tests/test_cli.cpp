@@ -589,14 +589,17 @@ BOOST_AUTO_TEST_CASE(memory_probe_writes_the_triad_bandwidth_of_each_size) {
     BOOST_TEST(js.at(fmt::format("triad_{}mib_gb_per_s", mib)).get<double>() == rate);
   }
   // And the page chase at 1,024 and 8,192 pages, each of its three layouts
-  // a finite time a step, under its flat keys too.
+  // a finite time a step, under its flat keys too. A step is a load that
+  // waits on the one before, at least four cycles on any processor (0.67
+  // ns at 6 GHz): a chase timed below 0.25 ns a step was not run (as when
+  // the compiler drops a loop whose result nothing reads).
   BOOST_TEST_REQUIRE(js.at("page_chase").size() == 2u);
   for (const auto& c : js.at("page_chase")) {
     const std::size_t pages = c.at("pages");
     BOOST_TEST((pages == 1024u || pages == 8192u), "pages " << pages);
     for (const char* key : {"packed_ns", "small_pages_ns", "huge_advised_ns"}) {
       const double ns = c.at(key);
-      BOOST_TEST((std::isfinite(ns) && ns > 0.0), key << " " << ns);
+      BOOST_TEST((std::isfinite(ns) && ns > 0.25), key << " " << ns);
     }
     BOOST_TEST(js.at(fmt::format("page_chase_{}_pages_ns", pages)).get<double>() == c.at("small_pages_ns").get<double>());
     BOOST_TEST(js.at(fmt::format("page_chase_{}_pages_huge_advised_ns", pages)).get<double>() ==
