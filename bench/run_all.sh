@@ -12,7 +12,8 @@
 # (b) the ratios the performance targets are stated in, each the median of
 #     BENCH_PAIRS pairs of runs made in turn (tracer case over its -none twin,
 #     two threads over one, the 70,416-bead bed and the 40d x 40d x 37d one
-#     over the thin one (granseg, then LAMMPS on the same beds), granseg
+#     over the thin one (granseg, then LAMMPS on the same beds), the latter
+#     also over its own tile source (the same shape), granseg
 #     over LAMMPS gran/hooke/history on the same data file);
 # (c) the thin incline with 2 threads: CASE-granseg-2threads.json, with each
 #     thread's time in the parts of the step; and how long a cache line
@@ -158,7 +159,7 @@ echo "== (b) paired runs, $pairs pairs each"
 echo "-- tracer cost: cost per particle-step of each tracer case over its -none twin"
 none="null null null"
 ratio20=$none ratio60=$none two_threads=$none size_cost=$none lammps_size_cost=$none thin_lammps=$none scale_lammps=$none
-thick_size_cost=$none lammps_thick_size_cost=$none
+thick_size_cost=$none lammps_thick_size_cost=$none thick_tile_cost=$none lammps_thick_tile_cost=$none
 have_data incline3d-ratio20 incline3d-ratio20-none &&
   ratio20=$(paired_ratio "gs_rate incline3d-ratio20-none $steps 1" "gs_rate incline3d-ratio20 $steps 1")
 have_data incline2d-ratio60 incline2d-ratio60-none &&
@@ -194,6 +195,19 @@ echo "granseg: $thick_size_cost"
 if command -v "${LMP:-lmp}" >/dev/null 2>&1 && have_data incline3d-thin incline3d-thick-scale; then
   lammps_thick_size_cost=$(paired_ratio "lmp_rate incline3d-thin $scale_steps" "lmp_rate incline3d-thick-scale $scale_steps")
   echo "LAMMPS: $lammps_thick_size_cost"
+fi
+# The 40d x 40d x 37d bed is thicker than the thin one (37d against about
+# 19d: more contacts a bead, fewer beads at the surface), so its ratio above
+# holds the bed's shape as well as its size. Over its own 2 x 2 tile source
+# (incline3d-thick, 15,577 beads) the shape is the same and only the size
+# changes, for both codes.
+echo "-- the same shape: incline3d-thick-scale over incline3d-thick (4x the beads)"
+have_data incline3d-thick incline3d-thick-scale &&
+  thick_tile_cost=$(paired_ratio "gs_rate incline3d-thick $scale_steps 1" "gs_rate incline3d-thick-scale $scale_steps 1")
+echo "granseg: $thick_tile_cost"
+if command -v "${LMP:-lmp}" >/dev/null 2>&1 && have_data incline3d-thick incline3d-thick-scale; then
+  lammps_thick_tile_cost=$(paired_ratio "lmp_rate incline3d-thick $scale_steps" "lmp_rate incline3d-thick-scale $scale_steps")
+  echo "LAMMPS: $lammps_thick_tile_cost"
 fi
 if command -v "${LMP:-lmp}" >/dev/null 2>&1; then
   echo "-- granseg over LAMMPS, one core: incline3d-thin, then incline3d-scale ($scale_steps steps)"
@@ -317,6 +331,10 @@ thin=$(rate incline3d-thin-granseg)
   printf '"lammps_cost_per_particle_step_70k_over_8k": %s, ' "$(range_of "$lammps_size_cost")"
   printf '"cost_per_particle_step_40x40x37d_over_8k": %s, ' "$(range_of "$thick_size_cost")"
   printf '"lammps_cost_per_particle_step_40x40x37d_over_8k": %s}},\n' "$(range_of "$lammps_thick_size_cost")"
+  # Not a target: the size alone, at the 40d x 40d x 37d bed's shape (see (b)).
+  printf '  "cost_per_particle_step_40x40x37d_over_its_2x2_tile_source": {"granseg": %s, "granseg_range": %s, "lammps": %s, "lammps_range": %s},\n' \
+    "$(median_of "$thick_tile_cost")" "$(range_of "$thick_tile_cost")" \
+    "$(median_of "$lammps_thick_tile_cost")" "$(range_of "$lammps_thick_tile_cost")"
   # One core's triad bandwidth [GB/s] by array size, just before and after
   # the 70k-over-8k pairs (granseg's, then LAMMPS's): the ratios are read
   # beside it. And a step of a chase through one line a page [ns], within
