@@ -12,8 +12,9 @@
 //                                     // its own fields, after the random stream
 //   void sample();                    // one sample of the flow
 //   std::string progress_detail();    // the end of the flow's progress line
-// and is run as prepare() + begin_flow() + flow(), or restore() + flow() from
-// a flow checkpoint, or restore() + finish_preparation() + begin_flow() +
+// and prepare(), finish_preparation(), begin_flow(), flow() and bed(); run()
+// runs it as prepare() + begin_flow() + flow(), or restore() + flow() from a
+// flow checkpoint, or restore() + finish_preparation() + begin_flow() +
 // flow() from a settling checkpoint (settling begun by begin_settling()).
 // Flow derives from FlowProgress (below) and holds samples.tracer_xyz; it
 // archives its fields itself, in its own order, so that the checkpoint
@@ -92,6 +93,29 @@ class FlowScene {
   // Replaces prepare() + begin_flow() for a flow checkpoint, and the
   // preparation up to the checkpoint for a settling one: the scene then
   // goes on with finish_preparation(). Returns the checkpoint's stage.
+  // The whole run, from the start or from a checkpoint's bytes.
+  RunOutput run(std::span<const std::byte> resume_from) {
+    if (resume_from.empty()) {
+      scene().prepare();
+      scene().begin_flow();
+    } else if (restore(resume_from) == CheckpointStage::settling) {
+      scene().finish_preparation();
+      scene().begin_flow();
+    }
+    return scene().flow();
+  }
+
+  // The bed prepared from scratch and measured (the scene's bed()), with
+  // the preparation's wall time.
+  auto prepared_bed() {
+    const auto t0 = SceneClock::now();
+    scene().prepare();
+    const double wall = seconds_since(t0);
+    auto r = scene().bed();
+    r.wall_seconds = wall;
+    return r;
+  }
+
   // Throws InputError when the checkpoint is of another scene (naming the
   // first differing key), ArchiveError when it cannot be read.
   CheckpointStage restore(std::span<const std::byte> bytes) {

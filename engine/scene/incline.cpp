@@ -567,14 +567,7 @@ RunOutput Incline<Sys>::flow() {
 RunOutput run_incline(const SceneDescription& s, const RunHooks& hooks, std::span<const std::byte> resume_from) {
   return dispatch_system(s, [&]<class Sys>() {
     Incline<Sys> scene(s, hooks);
-    if (resume_from.empty()) {
-      scene.prepare();
-      scene.begin_flow();
-    } else if (scene.restore(resume_from) == CheckpointStage::settling) {
-      scene.finish_preparation();
-      scene.begin_flow();
-    }
-    return scene.flow();
+    return scene.run(resume_from);
   });
 }
 
@@ -590,12 +583,7 @@ InclineFillResult fill_incline(const SceneDescription& s) {
   return dispatch_system(s, [&]<class Sys>() {
     RunHooks none;
     Incline<Sys> scene(s, none);
-    const auto t0 = SceneClock::now();
-    scene.prepare();
-    const double wall = seconds_since(t0);
-    InclineFillResult r = scene.bed();
-    r.wall_seconds = wall;
-    return r;
+    return scene.prepared_bed();
   });
 }
 

@@ -562,14 +562,7 @@ RunOutput Tumbler<Sys>::flow() {
 RunOutput run_tumbler(const SceneDescription& s, const RunHooks& hooks, std::span<const std::byte> resume_from) {
   return dispatch_system<RotatingWalls>(s, [&]<class Sys>() {
     Tumbler<Sys> scene(s, hooks);
-    if (resume_from.empty()) {
-      scene.prepare();
-      scene.begin_flow();
-    } else if (scene.restore(resume_from) == CheckpointStage::settling) {
-      scene.finish_preparation();
-      scene.begin_flow();
-    }
-    return scene.flow();
+    return scene.run(resume_from);
   });
 }
 
@@ -577,12 +570,7 @@ TumblerFillResult fill_tumbler(const SceneDescription& s) {
   return dispatch_system<RotatingWalls>(s, [&]<class Sys>() {
     RunHooks none;
     Tumbler<Sys> scene(s, none);
-    const auto t0 = SceneClock::now();
-    scene.prepare();
-    const double wall = seconds_since(t0);
-    TumblerFillResult r = scene.bed();
-    r.wall_seconds = wall;
-    return r;
+    return scene.prepared_bed();
   });
 }
 
