@@ -90,9 +90,6 @@ class FlowScene {
     return ar.take();
   }
 
-  // Replaces prepare() + begin_flow() for a flow checkpoint, and the
-  // preparation up to the checkpoint for a settling one: the scene then
-  // goes on with finish_preparation(). Returns the checkpoint's stage.
   // The whole run, from the start or from a checkpoint's bytes.
   RunOutput run(std::span<const std::byte> resume_from) {
     if (resume_from.empty()) {
@@ -116,6 +113,9 @@ class FlowScene {
     return r;
   }
 
+  // Replaces prepare() + begin_flow() for a flow checkpoint, and the
+  // preparation up to the checkpoint for a settling one: the scene then
+  // goes on with finish_preparation(). Returns the checkpoint's stage.
   // Throws InputError when the checkpoint is of another scene (naming the
   // first differing key), ArchiveError when it cannot be read.
   CheckpointStage restore(std::span<const std::byte> bytes) {
