@@ -177,38 +177,31 @@ echo "-- cost per particle-step, incline3d-scale over incline3d-thin ($scale_ste
 memory_probe() {  # NAME: granseg bench memory into $out/NAME-granseg.json
   granseg bench memory --out "$paired_dir" >/dev/null && mv "$paired_dir/memory-granseg.json" "$out/$1-granseg.json"
 }
-# LAMMPS's own ratio, in pairs run right after granseg's, says how much of
-# it the host takes from any code (its single runs in (d) are minutes apart).
+# Cost per particle-step of bed BIG over bed SMALL, granseg's pairs and then
+# LAMMPS's (in pairs of its own, right after: how much of the ratio the host
+# takes from any code; its single runs in (d) are minutes apart), into the
+# variables named GS_VAR and LMP_VAR.
+size_cost_pairs() {  # GS_VAR LMP_VAR SMALL BIG
+  have_data "$3" "$4" || return 0
+  printf -v "$1" '%s' "$(paired_ratio "gs_rate $3 $scale_steps 1" "gs_rate $4 $scale_steps 1")"
+  echo "granseg: ${!1}"
+  if command -v "${LMP:-lmp}" >/dev/null 2>&1; then
+    printf -v "$2" '%s' "$(paired_ratio "lmp_rate $3 $scale_steps" "lmp_rate $4 $scale_steps")"
+    echo "LAMMPS: ${!2}"
+  fi
+}
 memory_probe memory-before
-have_data incline3d-thin incline3d-scale &&
-  size_cost=$(paired_ratio "gs_rate incline3d-thin $scale_steps 1" "gs_rate incline3d-scale $scale_steps 1")
-echo "granseg: $size_cost"
-if command -v "${LMP:-lmp}" >/dev/null 2>&1 && have_data incline3d-thin incline3d-scale; then
-  lammps_size_cost=$(paired_ratio "lmp_rate incline3d-thin $scale_steps" "lmp_rate incline3d-scale $scale_steps")
-  echo "LAMMPS: $lammps_size_cost"
-fi
+size_cost_pairs size_cost lammps_size_cost incline3d-thin incline3d-scale
 memory_probe memory-after
 echo "-- the same, incline3d-thick-scale (issue 8's 40d x 40d x 37d) over incline3d-thin"
-have_data incline3d-thin incline3d-thick-scale &&
-  thick_size_cost=$(paired_ratio "gs_rate incline3d-thin $scale_steps 1" "gs_rate incline3d-thick-scale $scale_steps 1")
-echo "granseg: $thick_size_cost"
-if command -v "${LMP:-lmp}" >/dev/null 2>&1 && have_data incline3d-thin incline3d-thick-scale; then
-  lammps_thick_size_cost=$(paired_ratio "lmp_rate incline3d-thin $scale_steps" "lmp_rate incline3d-thick-scale $scale_steps")
-  echo "LAMMPS: $lammps_thick_size_cost"
-fi
+size_cost_pairs thick_size_cost lammps_thick_size_cost incline3d-thin incline3d-thick-scale
 # The 40d x 40d x 37d bed is thicker than the thin one (37d against about
 # 19d: more contacts a bead, fewer beads at the surface), so its ratio above
 # holds the bed's shape as well as its size. Over its own 2 x 2 tile source
 # (incline3d-thick, 15,577 beads) the shape is the same and only the size
 # changes, for both codes.
 echo "-- the same shape: incline3d-thick-scale over incline3d-thick (4x the beads)"
-have_data incline3d-thick incline3d-thick-scale &&
-  thick_tile_cost=$(paired_ratio "gs_rate incline3d-thick $scale_steps 1" "gs_rate incline3d-thick-scale $scale_steps 1")
-echo "granseg: $thick_tile_cost"
-if command -v "${LMP:-lmp}" >/dev/null 2>&1 && have_data incline3d-thick incline3d-thick-scale; then
-  lammps_thick_tile_cost=$(paired_ratio "lmp_rate incline3d-thick $scale_steps" "lmp_rate incline3d-thick-scale $scale_steps")
-  echo "LAMMPS: $lammps_thick_tile_cost"
-fi
+size_cost_pairs thick_tile_cost lammps_thick_tile_cost incline3d-thick incline3d-thick-scale
 if command -v "${LMP:-lmp}" >/dev/null 2>&1; then
   echo "-- granseg over LAMMPS, one core: incline3d-thin, then incline3d-scale ($scale_steps steps)"
   have_data incline3d-thin &&
