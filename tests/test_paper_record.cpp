@@ -105,6 +105,27 @@ nlohmann::json incline(double ratio, double h, bool converged = true, double slo
              {"transient_end_time", 1.0}}}}};
 }
 
+// A 2D incline run of the paper's scene (20 deg, d = 6 mm): 160 d long below
+// d_t/d = 8 and 300 d from it unless `length` says otherwise; h_max measured
+// as the nominal thickness.
+nlohmann::json incline2d(double ratio, double h, double thickness = 0.12, bool converged = true, double length = 0) {
+  if (length == 0) length = ratio >= 8 ? 300 : 160;
+  return {{"scene",
+           {{"scene", {{"type", "incline"}, {"dimension", 2}, {"size_ratio", ratio}, {"slope_deg", 20.0}}},
+            {"beads", {{"diameter", 0.006}}},
+            {"incline", {{"thickness", thickness}, {"length", length}}},
+            {"tracers", {{"count", 1}, {"volume_fraction", 0.0}, {"release", "surface"}}}}},
+          {"h_max", thickness},
+          {"tracers",
+           {{{"id", 3},
+             {"diameter", 0.006 * ratio},
+             {"size_ratio", ratio},
+             {"h", h},
+             {"h_std", 0.002},
+             {"converged", converged},
+             {"transient_end_time", 1.0}}}}};
+}
+
 fs::path fresh_record(const std::string& name) {
   const fs::path dir = work / name;
   fs::remove_all(dir);
@@ -126,7 +147,9 @@ ClaimResult run_claim(const fs::path& record, const std::string& id, TierResult*
   return out;
 }
 
-bool from_record(const std::string& id) { return id.starts_with("tumbler") || id.starts_with("nath3d"); }
+bool from_record(const std::string& id) {
+  return id.starts_with("tumbler") || id.starts_with("nath3d") || id.starts_with("incline2d");
+}
 
 }  // namespace
 
@@ -197,10 +220,10 @@ BOOST_AUTO_TEST_CASE(a_recorded_tumbler_passes_or_fails_against_the_paper) {
   const auto listed = [&](const std::string& id) {
     return std::find(unchecked.begin(), unchecked.end(), id) != unchecked.end();
   };
-  BOOST_TEST(listed("incline2d_max_ratio"));  // no 2D incline curve is claimed
+  BOOST_TEST(listed("incline2d_dt20_beads_below"));  // no claim counts the disks under a 2D incline tracer
   BOOST_TEST(!listed("tumbler2d_rt_over_r_asymptote_3mm"));
   BOOST_TEST(!listed("restitution"));  // a default-tier claim's
-  BOOST_TEST(md.find("`incline2d_max_ratio`") != std::string::npos);
+  BOOST_TEST(md.find("`incline2d_dt20_beads_below`") != std::string::npos);
 }
 
 // A run of record resumed by other builds names them all: the report's
@@ -600,6 +623,65 @@ BOOST_AUTO_TEST_CASE(the_incline_transition_and_saturation_ratios_are_placed_onl
   const ClaimResult sat5 = run_claim(sat, "nath3d-saturation-ratio");
   BOOST_TEST((sat5.status == Status::fail), sat5.note);
   BOOST_TEST(sat5.measured == 5.0);
+}
+
+BOOST_AUTO_TEST_CASE(the_2d_incline_claims_read_each_flow_thickness_and_the_papers_domain) {
+  // incline2d_max_ratio: 2.5 +- 0.5 (h largest at 2-3), for each of h_max = 0.12, 0.24, 0.36 m.
+  const fs::path rec = fresh_record("incline2d");
+  file_case(rec, "r1.5", incline2d(1.5, 0.116));
+  file_case(rec, "r2", incline2d(2, 0.119));
+  file_case(rec, "r4", incline2d(4, 0.112));
+  const ClaimResult peak = run_claim(rec, "incline2d-h012-max-ratio");
+  BOOST_TEST((peak.status == Status::pass), peak.note);
+  BOOST_TEST(peak.measured == 2.0);
+  const ClaimResult thick = run_claim(rec, "incline2d-h036-max-ratio");  // no 0.36 m run: not run, never pass
+  BOOST_TEST((thick.status == Status::not_run), thick.note);
+  BOOST_TEST(thick.note.find("h_max = 0.36 m") != std::string::npos, thick.note);
+  file_case(rec, "r4", incline2d(4, 0.121));  // the curve peaks at 4 instead
+  BOOST_TEST((run_claim(rec, "incline2d-h012-max-ratio").status == Status::fail));
+  file_case(rec, "r4", incline2d(4, 0.112));
+
+  // The paper's domain is 300 d long from d_t/d = 8: a shorter one is left out, naming the key.
+  file_case(rec, "r8-short", incline2d(8, 0.09, 0.12, true, 160));
+  const ClaimResult shortened = run_claim(rec, "incline2d-h012-transition-ratio");
+  BOOST_TEST(shortened.note.find("left out r8-short: domain 160 d long") != std::string::npos, shortened.note);
+  fs::remove_all(rec / "r8-short");
+
+  // incline2d_transition_start_ratio: 6 +- 1. Inside: h < h_max - d_t/2 - h_std; at 6 the flush height is 0.102.
+  file_case(rec, "r6", incline2d(6, 0.090));  // inside from 6, the surface at 4: placed within 2
+  const ClaimResult start = run_claim(rec, "incline2d-h012-transition-ratio");
+  BOOST_TEST((start.status == Status::pass), start.note);
+  BOOST_TEST(start.measured == 6.0);
+
+  // incline2d_thin_surface_limit_ratio: 5 +- 0.5, the crossing of h with h_max - d_t/2, placed within 1.
+  const ClaimResult coarse = run_claim(rec, "incline2d-h012-surface-limit-ratio");
+  BOOST_TEST((coarse.status == Status::not_run), coarse.note);  // 4 above the line, 6 below: two units apart
+  file_case(rec, "r5", incline2d(5, 0.103));  // gap 0.103 - (0.12 - 0.015) = -0.002; at 4: 0.112 - 0.108 = +0.004
+  const ClaimResult crossing = run_claim(rec, "incline2d-h012-surface-limit-ratio");
+  BOOST_TEST((crossing.status == Status::pass), crossing.note);
+  BOOST_TEST(crossing.measured == 4.0 + 0.004 / 0.006, boost::test_tools::tolerance(1e-9));
+
+  // incline2d_asymptote_h_over_hmax: 0.5 +- 0.05 from d_t/d = 10; incline2d_saturation_ratio: 12.5 +- 2.5.
+  BOOST_TEST((run_claim(rec, "incline2d-h012-asymptote").status == Status::not_run));
+  file_case(rec, "r8", incline2d(8, 0.075));
+  file_case(rec, "r10", incline2d(10, 0.061));
+  file_case(rec, "r12", incline2d(12, 0.058));
+  const ClaimResult half = run_claim(rec, "incline2d-h012-asymptote");
+  BOOST_TEST((half.status == Status::pass), half.note);
+  BOOST_TEST(half.measured == 0.058 / 0.12, boost::test_tools::tolerance(1e-9));  // the furthest of 10 and 12
+  const ClaimResult saturated = run_claim(rec, "incline2d-h012-saturation-ratio");
+  BOOST_TEST((saturated.status == Status::pass), saturated.note);
+  BOOST_TEST(saturated.measured == 10.0);
+  file_case(rec, "r12", incline2d(12, 0.040));  // still falling at 12: the lowest is the largest ratio
+  BOOST_TEST((run_claim(rec, "incline2d-h012-saturation-ratio").status == Status::not_run));
+  BOOST_TEST((run_claim(rec, "incline2d-h012-asymptote").status == Status::fail));
+
+  // A run of the 0.24 m flow is not one of the 0.12 m flow's.
+  const fs::path other = fresh_record("incline2d-h024");
+  file_case(other, "r2-h024", incline2d(2, 0.23, 0.24));
+  const ClaimResult thin = run_claim(other, "incline2d-h012-max-ratio");
+  BOOST_TEST((thin.status == Status::not_run), thin.note);
+  BOOST_TEST(thin.note.find("incline.thickness = 0.24") != std::string::npos, thin.note);
 }
 
 BOOST_AUTO_TEST_CASE(a_damaged_record_fails_the_claims_instead_of_looking_empty) {

@@ -17,6 +17,7 @@
 #include "record.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -41,6 +42,11 @@ constexpr double kDrumD = 0.0485;     // tumbler inner diameter [m], both series
 constexpr double kMaxTracer = 0.006;  // "Up to a diameter of d_t=6 mm, R_t are almost identical." ("Higher size ratios")
 constexpr double kInclineD = 0.006;   // small beads of the inclines [m]
 constexpr double kThinHmax = 0.112;   // the nath3d flow thickness [m] (caption of Fig. nath3d)
+// The 2D incline ("2D simulations of flows on an incline"): slope 20 deg,
+// flows of h_max = 0.12, 0.24 and 0.36 m, 160 d long and 300 d from d_t/d = 8.
+constexpr double kIncline2dSlope = 20.0;
+constexpr std::array<double, 3> kIncline2dHmax = {0.12, 0.24, 0.36};
+constexpr double kIncline2dLongFrom = 8.0;
 constexpr double kSizeEffect = 0.04;  // tumbler2d_tracer_size_effect_upto6mm's bound, read from the reference
 
 double num(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
@@ -48,13 +54,17 @@ bool same(double a, double b, double rel = 1e-6) { return std::abs(a - b) <= rel
 
 // ---- which runs ------------------------------------------------------------
 
-enum class Kind { tumbler2d, tumbler3d, nath3d };
+enum class Kind { tumbler2d, tumbler3d, nath3d, incline2d };
+
+bool is_tumbler(Kind k) { return k == Kind::tumbler2d || k == Kind::tumbler3d; }
 
 const char* kind_words(Kind k) {
   switch (k) {
     case Kind::tumbler2d: return "2D tumbler (D = 48.5 mm, 15 rpm, half-filled, one tracer)";
     case Kind::tumbler3d: return "3D tumbler (D = 48.5 mm, 15 rpm, half-filled, one tracer)";
     case Kind::nath3d: return "thin 3D incline (nath3d: d = 6 mm, 23 deg, h_max = 0.112 m, 20d x 20d or 40d x 40d, one tracer)";
+    case Kind::incline2d:
+      return "2D incline (d = 6 mm, 20 deg, 160 d long, 300 d from d_t/d = 8, one tracer)";
   }
   return "?";
 }
@@ -63,17 +73,23 @@ bool is_kind(const RecordedRun& r, Kind k) {
   const auto type = r.scene("scene", "type"), dim = r.scene("scene", "dimension");
   if (!type.is_string() || !dim.is_number()) return false;
   if (k == Kind::nath3d) return type == "incline" && dim == 3;
+  if (k == Kind::incline2d) return type == "incline" && dim == 2;
   return type == "tumbler" && dim == (k == Kind::tumbler2d ? 2 : 3);
 }
 
 // The scene keys a run must have to be the paper's case, with the paper's
 // value; a run of the right kind that differs is left out naming the key.
-std::string scene_mismatch(const RecordedRun& r, Kind k) {
+// `hmax`: the 2D incline's flow thickness a claim wants (NaN: any of the
+// paper's three).
+std::string scene_mismatch(const RecordedRun& r, Kind k, double hmax = NAN) {
   struct Want { const char* table; const char* key; double value; };
   std::vector<Want> want;
   if (k == Kind::nath3d)
     want = {{"scene", "slope_deg", 23.0}, {"incline", "thickness", kThinHmax}, {"beads", "diameter", kInclineD},
             {"tracers", "count", 1}, {"tracers", "volume_fraction", 0}};
+  else if (k == Kind::incline2d)
+    want = {{"scene", "slope_deg", kIncline2dSlope}, {"beads", "diameter", kInclineD}, {"tracers", "count", 1},
+            {"tracers", "volume_fraction", 0}};
   else
     want = {{"tumbler", "inner_diameter", kDrumD}, {"tumbler", "rpm", 15.0}, {"tumbler", "fill_fraction", 0.5},
             {"tracers", "count", 1}, {"tracers", "volume_fraction", 0}};
@@ -86,6 +102,17 @@ std::string scene_mismatch(const RecordedRun& r, Kind k) {
     const double L = num(r.scene("incline", "length")), W = num(r.scene("incline", "width"));
     if (!(L == W && (L == 20 || L == 40)))
       return fmt::format("domain {} d x {} d (the paper's: 20d x 20d or 40d x 40d)", L, W);
+  }
+  if (k == Kind::incline2d) {
+    const double t = num(r.scene("incline", "thickness"));
+    if (std::isnan(hmax) ? std::none_of(kIncline2dHmax.begin(), kIncline2dHmax.end(), [t](double v) { return same(t, v); })
+                         : !same(t, hmax))
+      return std::isnan(hmax) ? fmt::format("incline.thickness = {} (the paper's: 0.12, 0.24 or 0.36 m)", t)
+                              : fmt::format("incline.thickness = {} (this claim's flow: {} m)", t, hmax);
+    const double ratio = num(r.scene("scene", "size_ratio")), L = num(r.scene("incline", "length"));
+    const double want_L = ratio >= kIncline2dLongFrom - 1e-9 ? 300 : 160;
+    if (L != want_L)
+      return fmt::format("domain {} d long (the paper's at d_t/d = {:g}: {} d)", L, ratio, want_L);
   }
   return "";
 }
@@ -116,6 +143,7 @@ struct Filter {
   double max_tracer = kMaxTracer;             // [m], tumblers only
   std::function<std::string(const Candidate&)> extra = {};  // another reason to leave a run out
   bool needs_equilibrium = true;  // false: a claim on the bed itself, whether or not the tracer converged
+  double hmax = NAN;              // the 2D incline's flow thickness [m] (NaN: any of the paper's three)
 };
 
 // "; left out NAME: why" for each run of the kind a claim could not use.
@@ -137,14 +165,14 @@ Selection select_runs(const Filter& f) {
     c.tracer_d = num(c.tracer.is_object() ? c.tracer.value("diameter", nlohmann::json()) : nlohmann::json());
     c.d = num(r.scene("beads", "diameter"));
     if (!(c.ratio >= f.lo - 1e-6 && c.ratio <= f.hi + 1e-6)) continue;  // another point of the curve: not listed
-    std::string why = scene_mismatch(r, f.kind);
+    std::string why = scene_mismatch(r, f.kind, f.hmax);
     if (why.empty() && !c.tracer.is_object()) why = "summary.json has no tracer";
-    if (why.empty() && f.kind != Kind::nath3d && !(c.tracer_d <= f.max_tracer * (1 + 1e-6)))
+    if (why.empty() && is_tumbler(f.kind) && !(c.tracer_d <= f.max_tracer * (1 + 1e-6)))
       why = fmt::format("tracer d_t = {:.4g} mm, above the {:.4g} mm this claim accepts", 1e3 * c.tracer_d, 1e3 * f.max_tracer);
     if (why.empty() && f.needs_equilibrium && !c.tracer.contains("converged"))
       why = "its summary.json says nothing about convergence (written by an older granseg): no equilibrium to compare";
     if (why.empty() && f.needs_equilibrium && !c.tracer.value("converged", false))
-      why = f.kind == Kind::nath3d ? "the tracer had not converged (still migrating when the run ended): its h is no equilibrium"
+      why = !is_tumbler(f.kind) ? "the tracer had not converged (still migrating when the run ended): its h is no equilibrium"
                                    : fmt::format("R_t not converged ({} kept passages, 3 needed): run longer",
                                                  c.tracer.value("kept_passages", 0));
     if (why.empty() && f.extra) why = f.extra(c);
@@ -397,6 +425,42 @@ Measurement saturation_ratio(const Reference& ref, const Selection& s) {
                              "descent{}; curve {}", pts[first].ratio, left_out_words(details), curve.dump()),
                  details);
   return placed_ratio(ref, details, pts[first].ratio, pts[first - 1].ratio, "the saturation of h");
+}
+
+// Where the curve h crosses the line h_max - d_t/2, the tracer's top flush
+// with the free surface (the paper's dashed line of Fig. planrough): between
+// the largest ratio of record whose gap g = h - (h_max - d_t/2) is >= 0 and
+// the next ratio of record, interpolated linearly in g; placed only when the
+// two are within twice the tolerance of each other.
+Measurement surface_line_crossing(const Reference& ref, const Selection& s) {
+  nlohmann::json details = s.details(), curve = nlohmann::json::array();
+  const std::vector<InclinePoint> pts = incline_curve(s);
+  std::vector<double> gap;
+  std::size_t last_above = pts.size();
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    gap.push_back(pts[i].h - (pts[i].h_max - 0.5 * pts[i].tracer_d));
+    if (gap.back() >= 0) last_above = i;
+    curve.push_back({{"size_ratio", pts[i].ratio}, {"h", pts[i].h}, {"h_max", pts[i].h_max},
+                     {"flush_height", pts[i].h_max - 0.5 * pts[i].tracer_d}, {"gap", gap.back()}});
+  }
+  details["curve"] = curve;
+  details["gap_rule"] = "gap = h - (h_max - d_t/2), h_max the run's measured free surface: >= 0, the tracer's top at or "
+                        "above the free surface";
+  if (last_above == pts.size())
+    throw NotRun("no ratio of record has its tracer's top at or above the free surface" + left_out_words(details) +
+                     "; curve " + curve.dump(),
+                 details);
+  if (last_above + 1 == pts.size())
+    throw NotRun(fmt::format("every ratio of record up to the largest, {:g}, has its tracer's top at or above the free "
+                             "surface: a larger one must go below it{}; curve {}",
+                             pts[last_above].ratio, left_out_words(details), curve.dump()),
+                 details);
+  const InclinePoint &a = pts[last_above], &b = pts[last_above + 1];
+  const double ga = gap[last_above], gb = gap[last_above + 1];
+  nlohmann::json measured = placed_ratio(ref, details, b.ratio, a.ratio, "the crossing of h with h_max - d_t/2").details;
+  const double crossing = a.ratio + (b.ratio - a.ratio) * ga / (ga - gb);
+  measured["interpolated_between"] = {a.ratio, b.ratio};
+  return Measurement{*ref.value, crossing, measured};
 }
 
 // ---- the claims --------------------------------------------------------------
@@ -995,6 +1059,56 @@ void add_nath3d(std::vector<Claim>& out) {
   }
 }
 
+// The 2D incline claims, one set for each of the paper's three flow
+// thicknesses (its statements cover all three); a thickness with no run of
+// record leaves its claims not-run.
+std::string hmax_label(double hmax) { return fmt::format("h{:03.0f}", 100 * hmax); }  // 0.12 m: "h012"
+
+Filter incline2d_filter(double hmax, double lo, double hi, const std::string& ratios) {
+  Filter f{Kind::incline2d, lo, hi, fmt::format("h_max = {:g} m and {}", hmax, ratios)};
+  f.hmax = hmax;
+  return f;
+}
+
+void add_incline2d(std::vector<Claim>& out) {
+  for (double hmax : kIncline2dHmax) {
+    const std::string id = "incline2d-" + hmax_label(hmax), of = fmt::format("2D incline of record, h_max = {:g} m", hmax);
+    out.push_back({id + "-max-ratio", of + ": h is largest at d_t/d between 2 and 3", "incline2d_max_ratio",
+                   "incline2d", [hmax](const Reference& ref) {
+                     return argmax_ratio(ref, select_runs(incline2d_filter(hmax, 0, 1e9, "any size ratio")), incline_h);
+                   }});
+    out.push_back({id + "-transition-ratio",
+                   of + ": the smallest d_t/d whose tracer is inside the flow (centre below h_max - d_t/2 by more "
+                        "than h_std) above those at the surface is between 5 and 7",
+                   "incline2d_transition_start_ratio", "incline2d", [hmax](const Reference& ref) {
+                     return transition_ratio(ref, select_runs(incline2d_filter(hmax, 0, 1e9, "any size ratio")));
+                   }});
+    out.push_back({id + "-saturation-ratio",
+                   of + ": the smallest d_t/d whose h is within one small disk of the lowest h is between 10 and 15",
+                   "incline2d_saturation_ratio", "incline2d", [hmax](const Reference& ref) {
+                     return saturation_ratio(ref, select_runs(incline2d_filter(hmax, 0, 1e9, "any size ratio")));
+                   }});
+    // "Very large size ratios": from 10, where the paper's 2D saturation ("d_t/d = 10 or 15") begins.
+    out.push_back({id + "-asymptote",
+                   of + ", d_t/d from 10: h/h_max (h from the sticky plane z = 0, h_max the measured free surface) "
+                        "close to 1/2",
+                   "incline2d_asymptote_h_over_hmax", "incline2d", [hmax](const Reference& ref) {
+                     const Selection s = select_runs(incline2d_filter(hmax, 10, 1e9, "d_t/d from 10"));
+                     return compare_each(ref, s, scaled(incline_h, [](const Candidate& c) {
+                                           return 1.0 / num(c.run->summary.value("h_max", nlohmann::json()));
+                                         }),
+                                         kTwoSeIncline + ", over h_max");
+                   }});
+  }
+  const double thin = kIncline2dHmax.front();
+  out.push_back({"incline2d-h012-surface-limit-ratio",
+                 "2D incline of record, h_max = 0.12 m: h crosses h_max - d_t/2 (the tracer's top flush with the free "
+                 "surface) at d_t/d around 5",
+                 "incline2d_thin_surface_limit_ratio", "incline2d", [thin](const Reference& ref) {
+                   return surface_line_crossing(ref, select_runs(incline2d_filter(thin, 0, 1e9, "any size ratio")));
+                 }});
+}
+
 // ---- figures -----------------------------------------------------------------
 
 // Rows: series, size_ratio, value, std, x_lo, x_hi, y_lo, y_hi. Points (the
@@ -1094,9 +1208,38 @@ Table nath3d_table(const TierResult& r) {
   return t;
 }
 
+// Series of the 2D incline figure (h/h_max, as the paper's Fig. planrenor):
+// 1, 2, 3 of record at h_max = 0.12, 0.24, 0.36 m, 4 not converged (any);
+// 11.. the paper's values.
+Table incline2d_table(const TierResult& r) {
+  Table t;
+  t.columns = figure_columns();
+  std::string problem;
+  for (const RecordedRun& run : record_or_empty(problem)) {
+    if (!is_kind(run, Kind::incline2d) || !scene_mismatch(run, Kind::incline2d).empty()) continue;
+    const nlohmann::json tr = run.tracer();
+    if (!tr.is_object()) continue;
+    const double thickness = num(run.scene("incline", "thickness")), hmax = num(run.summary.value("h_max", nlohmann::json()));
+    double series = 4;
+    if (tr.value("converged", false))
+      for (std::size_t k = 0; k < kIncline2dHmax.size(); ++k)
+        if (same(thickness, kIncline2dHmax[k])) series = double(k + 1);
+    t.rows.push_back(point_row(series, num(tr["size_ratio"]), num(tr.value("h", nlohmann::json())) / hmax,
+                               num(tr.value("h_std", nlohmann::json())) / hmax));
+  }
+  const ReferenceSet refs = references_of(r);
+  if (auto x = interval(refs, "incline2d_max_ratio")) t.rows.push_back(box_row(11, x->first, x->second, 0, 1.1));
+  if (auto y = interval(refs, "incline2d_asymptote_h_over_hmax")) t.rows.push_back(box_row(12, 10, 30, y->first, y->second));
+  if (auto x = interval(refs, "incline2d_transition_start_ratio")) t.rows.push_back(box_row(13, x->first, x->second, 0, 1.1));
+  if (auto x = interval(refs, "incline2d_saturation_ratio")) t.rows.push_back(box_row(14, x->first, x->second, 0, 1.1));
+  if (auto x = interval(refs, "incline2d_thin_surface_limit_ratio")) t.rows.push_back(box_row(15, x->first, x->second, 0, 1.1));
+  return t;
+}
+
 // Which runs of record a figure draws, with their revision and date, and
-// which cases of its sweep are still missing.
-std::string record_findings(Kind a, Kind b, const std::string& sweep_file) {
+// which cases of its sweep are still missing (a case counts as present with
+// a run of its ratio, and of the flow thickness `hmax` where one is given).
+std::string record_findings(Kind a, Kind b, const std::string& sweep_file, double hmax = NAN) {
   std::string problem;
   const std::vector<RecordedRun> runs = record_or_empty(problem);
   std::string md = fmt::format("Results of record from `{}`:\n\n", record_dir());
@@ -1109,13 +1252,17 @@ std::string record_findings(Kind a, Kind b, const std::string& sweep_file) {
     const std::string mismatch = scene_mismatch(run, kind_a ? a : b);
     const nlohmann::json tr = run.tracer();
     const double ratio = tr.is_object() ? num(tr["size_ratio"]) : NAN;
-    if (mismatch.empty() && tr.is_object()) present.insert(std::round(ratio * 1e6) / 1e6);
+    const bool of_the_sweep = std::isnan(hmax) || same(num(run.scene("incline", "thickness")), hmax);
+    if (mismatch.empty() && tr.is_object() && of_the_sweep) present.insert(std::round(ratio * 1e6) / 1e6);
     const nlohmann::json o = run.origin();
     const std::string state = !mismatch.empty()   ? "not drawn: " + mismatch
                               : !tr.is_object()     ? std::string("not drawn: no tracer")
                               : tr.value("converged", false) ? std::string("converged")
                                                              : std::string("drawn open: not converged");
-    const std::string what = a == Kind::nath3d ? "" : run.scene("scene", "dimension") == 2 ? "2D, " : "3D, ";
+    const std::string what = a == Kind::nath3d     ? ""
+                             : a == Kind::incline2d ? fmt::format("h_max = {:g} m, ", num(run.scene("incline", "thickness")))
+                             : run.scene("scene", "dimension") == 2 ? "2D, "
+                                                                    : "3D, ";
     md += fmt::format("- `{}`: {}d_t/d = {:g}, {}; {}, finished {}\n", run.name, what, ratio, state,
                       revision_text(o), o["finished_at"].get<std::string>());
     ++n;
@@ -1148,6 +1295,7 @@ void add_paper_claims(Tier tier, std::vector<Claim>& out) {
   add_tumbler3d(out);
   add_tumbler3d_axial(out);
   add_nath3d(out);
+  add_incline2d(out);
 }
 
 void add_paper_figures(Tier tier, std::vector<Figure>& out) {
@@ -1169,6 +1317,18 @@ void add_paper_figures(Tier tier, std::vector<Figure>& out) {
                  nath3d_table, [](const TierResult&) {
                    return record_findings(Kind::nath3d, Kind::nath3d,
                                           std::string(GRANSEG_SOURCE_DIR) + "/experiments/sweeps/nath3d.toml");
+                 }});
+  out.push_back({"incline2d", "incline2d.gp", "2D incline: h/h_max against d_t/d, results of record and the paper",
+                 "Relative equilibrium height h/h_max of the tracer centre above the sticky plane z = 0 on the 2D "
+                 "incline (d = 6 mm, 20 deg; h_max the run's measured free surface) against d_t/d, one series for "
+                 "each of the paper's flow thicknesses (error bars: h_std / h_max; open: not converged), with the "
+                 "line where the thinnest flow's tracer top is flush with its surface and the paper's stated values "
+                 "as boxes (paper Figs. planrough and planrenor). The findings list the cases of the thinnest "
+                 "flow's sweep not yet of record.",
+                 incline2d_table, [](const TierResult&) {
+                   return record_findings(Kind::incline2d, Kind::incline2d,
+                                          std::string(GRANSEG_SOURCE_DIR) + "/experiments/sweeps/incline2d-thin.toml",
+                                          kIncline2dHmax.front());
                  }});
 }
 
