@@ -109,21 +109,11 @@ nlohmann::json incline(double ratio, double h, bool converged = true, double slo
 // d_t/d = 8 and 300 d from it unless `length` says otherwise; h_max measured
 // as the nominal thickness.
 nlohmann::json incline2d(double ratio, double h, double thickness = 0.12, bool converged = true, double length = 0) {
-  if (length == 0) length = ratio >= 8 ? 300 : 160;
-  return {{"scene",
-           {{"scene", {{"type", "incline"}, {"dimension", 2}, {"size_ratio", ratio}, {"slope_deg", 20.0}}},
-            {"beads", {{"diameter", 0.006}}},
-            {"incline", {{"thickness", thickness}, {"length", length}}},
-            {"tracers", {{"count", 1}, {"volume_fraction", 0.0}, {"release", "surface"}}}}},
-          {"h_max", thickness},
-          {"tracers",
-           {{{"id", 3},
-             {"diameter", 0.006 * ratio},
-             {"size_ratio", ratio},
-             {"h", h},
-             {"h_std", 0.002},
-             {"converged", converged},
-             {"transient_end_time", 1.0}}}}};
+  nlohmann::json s = incline(ratio, h, converged, 20);
+  s["scene"]["scene"]["dimension"] = 2;
+  s["scene"]["incline"] = {{"thickness", thickness}, {"length", length != 0 ? length : ratio >= 8 ? 300 : 160}};
+  s["h_max"] = thickness;
+  return s;
 }
 
 fs::path fresh_record(const std::string& name) {
