@@ -1101,7 +1101,7 @@ void add_incline2d(std::vector<Claim>& out) {
                    }});
   }
   const double thin = kIncline2dHmax.front();
-  out.push_back({"incline2d-h012-surface-limit-ratio",
+  out.push_back({"incline2d-" + hmax_label(thin) + "-surface-limit-ratio",
                  "2D incline of record, h_max = 0.12 m: h crosses h_max - d_t/2 (the tracer's top flush with the free "
                  "surface) at d_t/d around 5",
                  "incline2d_thin_surface_limit_ratio", "incline2d", [thin](const Reference& ref) {
