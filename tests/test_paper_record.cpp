@@ -666,12 +666,24 @@ BOOST_AUTO_TEST_CASE(the_2d_incline_claims_read_each_flow_thickness_and_the_pape
   BOOST_TEST((run_claim(rec, "incline2d-h012-saturation-ratio").status == Status::not_run));
   BOOST_TEST((run_claim(rec, "incline2d-h012-asymptote").status == Status::fail));
 
-  // A run of the 0.24 m flow is not one of the 0.12 m flow's.
+  // A run of the 0.24 m flow is not one of the 0.12 m flow's: a point of
+  // another curve, not listed; a flow of none of the paper's thicknesses is
+  // left out, naming the key.
   const fs::path other = fresh_record("incline2d-h024");
   file_case(other, "r2-h024", incline2d(2, 0.23, 0.24));
   const ClaimResult thin = run_claim(other, "incline2d-h012-max-ratio");
   BOOST_TEST((thin.status == Status::not_run), thin.note);
-  BOOST_TEST(thin.note.find("incline.thickness = 0.24") != std::string::npos, thin.note);
+  BOOST_TEST(thin.note.find("r2-h024") == std::string::npos, thin.note);
+  file_case(other, "r1.5-h024", incline2d(1.5, 0.22, 0.24));
+  file_case(other, "r3-h024", incline2d(3, 0.225, 0.24));
+  file_case(other, "r4-h024", incline2d(4, 0.215, 0.24));
+  const ClaimResult own = run_claim(other, "incline2d-h024-max-ratio");  // its own curve's: used
+  BOOST_TEST((own.status == Status::pass), own.note);
+  BOOST_TEST(own.measured == 2.0);
+  file_case(other, "r2-h030", incline2d(2, 0.29, 0.30));
+  const ClaimResult odd = run_claim(other, "incline2d-h012-max-ratio");
+  BOOST_TEST(odd.note.find("left out r2-h030: incline.thickness = 0.3 (this claim's flow: 0.12 m)") != std::string::npos,
+             odd.note);
 }
 
 BOOST_AUTO_TEST_CASE(a_damaged_record_fails_the_claims_instead_of_looking_empty) {

@@ -117,6 +117,15 @@ std::string scene_mismatch(const RecordedRun& r, Kind k, double hmax = NAN) {
   return "";
 }
 
+// A 2D incline run of another of the paper's three flow thicknesses than
+// `hmax`: a point of another curve, which a claim on this one does not list
+// (a thickness that is none of the three is left out, naming the key).
+bool another_paper_flow(const RecordedRun& r, Kind k, double hmax) {
+  if (k != Kind::incline2d || std::isnan(hmax)) return false;
+  const double t = num(r.scene("incline", "thickness"));
+  return !same(t, hmax) && std::any_of(kIncline2dHmax.begin(), kIncline2dHmax.end(), [t](double v) { return same(t, v); });
+}
+
 struct Candidate {
   const RecordedRun* run = nullptr;
   nlohmann::json tracer;   // summary.json tracers[0]
@@ -165,6 +174,7 @@ Selection select_runs(const Filter& f) {
     c.tracer_d = num(c.tracer.is_object() ? c.tracer.value("diameter", nlohmann::json()) : nlohmann::json());
     c.d = num(r.scene("beads", "diameter"));
     if (!(c.ratio >= f.lo - 1e-6 && c.ratio <= f.hi + 1e-6)) continue;  // another point of the curve: not listed
+    if (another_paper_flow(r, f.kind, f.hmax)) continue;                 // another curve: not listed either
     std::string why = scene_mismatch(r, f.kind, f.hmax);
     if (why.empty() && !c.tracer.is_object()) why = "summary.json has no tracer";
     if (why.empty() && is_tumbler(f.kind) && !(c.tracer_d <= f.max_tracer * (1 + 1e-6)))
