@@ -7,6 +7,7 @@
 #include "dims.hpp"
 #include <chrono>
 #include <random>
+#include <set>
 
 #include "dem/dem_system.hpp"
 #include "scene/model_factory.hpp"
@@ -118,6 +119,74 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(translation_across_the_boundary_changes_nothing, T
   }
   BOOST_TEST_MESSAGE("D=" << D << " worst position difference " << worst);
   BOOST_TEST(worst < 1e-9);
+}
+
+namespace {
+// Pairs that touch (minimal periodic image) and are in neither of the
+// system's pair blocks.
+template <int D>
+int touching_pairs_not_listed(const System<D>& sys) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
+  for (const auto* block : {&sys.pairs.small, &sys.pairs.large})
+    for (const auto& pr : block->pairs) listed.insert({pr.i, pr.j});
+  int missing = 0;
+  for (std::uint32_t i = 0; i < sys.p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < sys.p.size(); ++j) {
+      if (sys.p.inv_mass[i] == 0.0 && sys.p.inv_mass[j] == 0.0) continue;  // wall pairs are never listed
+      typename Dim<D>::Vec dx = sys.p.x[i] - sys.p.x[j];
+      for (int k = 0; k < D; ++k) {
+        const double L = sys.box.length(k);
+        dx[k] -= L * std::round(dx[k] / L);
+      }
+      const double reach = sys.p.radius[i] + sys.p.radius[j];
+      if (dx.squaredNorm() < reach * reach && !listed.count({i, j})) ++missing;
+    }
+  return missing;
+}
+}  // namespace
+
+// The pair list is rebuilt before any pair not in it can touch: a bead
+// skims a row of wall beads, a skin every 5 steps, and at every step no
+// pair that touches is missing from the list (brute force over every pair,
+// the minimal periodic image). A second bead, far from the row, moves with
+// it. (Written for a displacement test against the moving beads' common
+// drift, tried and not kept, bench/HISTORY.md 2026-12-25, late; the test
+// found the pairs that one missed without its test for the walls.)
+BOOST_AUTO_TEST_CASE_TEMPLATE(a_bead_skimming_wall_beads_meets_none_unlisted, T, Dims) {
+  constexpr int D = T::value;
+  SceneDescription s;
+  s.dimension = D;
+  System<D> sys;
+  configure_contact(sys, s);
+  sys.gravity.setZero();
+  const double d = s.beads.diameter;
+  sys.set_skin(0.1 * d);
+  constexpr int vz = Dim<D>::vertical;
+  const int row = 12;
+  for (int k = 0; k < D; ++k) sys.box.hi[k] = (k == vz ? 10.0 : row * 1.5) * d, sys.box.periodic[k] = true;
+  int id = 0;
+  for (int c = 0; c < row; ++c) {
+    typename Dim<D>::Vec x = Dim<D>::Vec::Constant(0.5 * d);
+    x[0] = (c + 0.5) * 1.5 * d;
+    sys.p.add(x, 0.5 * d, bead_mass<D>(s, 0.5 * d), BeadType::flowing, ++id);
+    sys.p.freeze(sys.p.size() - 1);
+  }
+  for (const double height : {1.499, 6.0}) {  // the skimming bead overlaps the row's tops by 0.001 d
+    typename Dim<D>::Vec x = Dim<D>::Vec::Constant(0.5 * d);
+    x[vz] = height * d;
+    sys.p.add(x, 0.5 * d, bead_mass<D>(s, 0.5 * d), BeadType::flowing, ++id);
+    sys.p.v.back()[0] = 0.2 * sys.pairs.skin / s.time_step();  // a skin in 5 steps
+  }
+  sys.reset();
+  int missing = 0, touching = 0;
+  for (int k = 0; k < 3000; ++k) {
+    sys.step();
+    missing += touching_pairs_not_listed<D>(sys);
+    for (const auto& st : sys.pairs.small.state) touching += st.overlap > 0.0;
+  }
+  BOOST_TEST_MESSAGE("D=" << D << " rebuilds " << sys.rebuilds() << ", contact steps " << touching);
+  BOOST_TEST(missing == 0);
+  BOOST_TEST(touching > 0);  // the bead does meet the row
 }
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(wall_beads_never_move, T, Dims) {
