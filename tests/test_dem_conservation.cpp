@@ -145,14 +145,13 @@ int touching_pairs_not_listed(const System<D>& sys) {
 }
 }  // namespace
 
-// The pair list is rebuilt before any pair not in it can touch: a bead
-// skims a row of wall beads, a skin every 5 steps, and at every step no
-// pair that touches is missing from the list (brute force over every pair,
-// the minimal periodic image). A second bead, far from the row, moves with
-// it. (Written for a displacement test against the moving beads' common
-// drift, tried and not kept, bench/HISTORY.md 2026-12-25, late; the test
-// found the pairs that one missed without its test for the walls.)
-BOOST_AUTO_TEST_CASE_TEMPLATE(a_bead_skimming_wall_beads_meets_none_unlisted, T, Dims) {
+// The pair list is rebuilt before any pair not in it can touch: in a
+// periodic box 4 d long a bead runs head-on at a wall bead, a skin every 5
+// steps, bouncing off it from either side, and at every step no pair that
+// touches is missing from the list (brute force over every pair, the
+// minimal periodic image). With the rebuild called at a displacement of
+// two skins instead of half a skin it found 21.
+BOOST_AUTO_TEST_CASE_TEMPLATE(a_bead_running_at_a_wall_bead_meets_it_listed, T, Dims) {
   constexpr int D = T::value;
   SceneDescription s;
   s.dimension = D;
@@ -161,22 +160,14 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(a_bead_skimming_wall_beads_meets_none_unlisted, T,
   sys.gravity.setZero();
   const double d = s.beads.diameter;
   sys.set_skin(0.1 * d);
-  constexpr int vz = Dim<D>::vertical;
-  const int row = 12;
-  for (int k = 0; k < D; ++k) sys.box.hi[k] = (k == vz ? 10.0 : row * 1.5) * d, sys.box.periodic[k] = true;
-  int id = 0;
-  for (int c = 0; c < row; ++c) {
-    typename Dim<D>::Vec x = Dim<D>::Vec::Constant(0.5 * d);
-    x[0] = (c + 0.5) * 1.5 * d;
-    sys.p.add(x, 0.5 * d, bead_mass<D>(s, 0.5 * d), BeadType::flowing, ++id);
-    sys.p.freeze(sys.p.size() - 1);
-  }
-  for (const double height : {1.499, 6.0}) {  // the skimming bead overlaps the row's tops by 0.001 d
-    typename Dim<D>::Vec x = Dim<D>::Vec::Constant(0.5 * d);
-    x[vz] = height * d;
-    sys.p.add(x, 0.5 * d, bead_mass<D>(s, 0.5 * d), BeadType::flowing, ++id);
-    sys.p.v.back()[0] = 0.2 * sys.pairs.skin / s.time_step();  // a skin in 5 steps
-  }
+  for (int k = 0; k < D; ++k) sys.box.hi[k] = 4.0 * d, sys.box.periodic[k] = true;
+  typename Dim<D>::Vec x = Dim<D>::Vec::Constant(2.0 * d);
+  x[0] = 0.5 * d;
+  sys.p.add(x, 0.5 * d, bead_mass<D>(s, 0.5 * d), BeadType::flowing, 1);
+  sys.p.freeze(0);
+  x[0] = 2.5 * d;
+  sys.p.add(x, 0.5 * d, bead_mass<D>(s, 0.5 * d), BeadType::flowing, 2);
+  sys.p.v.back()[0] = 0.2 * sys.pairs.skin / s.time_step();  // a skin in 5 steps
   sys.reset();
   int missing = 0, touching = 0;
   for (int k = 0; k < 3000; ++k) {
@@ -186,7 +177,7 @@ BOOST_AUTO_TEST_CASE_TEMPLATE(a_bead_skimming_wall_beads_meets_none_unlisted, T,
   }
   BOOST_TEST_MESSAGE("D=" << D << " rebuilds " << sys.rebuilds() << ", contact steps " << touching);
   BOOST_TEST(missing == 0);
-  BOOST_TEST(touching > 0);  // the bead does meet the row
+  BOOST_TEST(touching > 100);  // it does meet the wall bead, many times
 }
 
 BOOST_AUTO_TEST_CASE_TEMPLATE(wall_beads_never_move, T, Dims) {
