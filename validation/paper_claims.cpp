@@ -77,6 +77,11 @@ bool is_kind(const RecordedRun& r, Kind k) {
   return type == "tumbler" && dim == (k == Kind::tumbler2d ? 2 : 3);
 }
 
+// One of the 2D incline's three flow thicknesses in the paper (h_max 0.12, 0.24, 0.36 m).
+bool is_paper_flow_thickness(double t) {
+  return std::any_of(kIncline2dHmax.begin(), kIncline2dHmax.end(), [t](double v) { return same(t, v); });
+}
+
 // The scene keys a run must have to be the paper's case, with the paper's
 // value; a run of the right kind that differs is left out naming the key.
 // `hmax`: the 2D incline's flow thickness a claim wants (NaN: any of the
@@ -105,8 +110,7 @@ std::string scene_mismatch(const RecordedRun& r, Kind k, double hmax = NAN) {
   }
   if (k == Kind::incline2d) {
     const double t = num(r.scene("incline", "thickness"));
-    if (std::isnan(hmax) ? std::none_of(kIncline2dHmax.begin(), kIncline2dHmax.end(), [t](double v) { return same(t, v); })
-                         : !same(t, hmax))
+    if (std::isnan(hmax) ? !is_paper_flow_thickness(t) : !same(t, hmax))
       return std::isnan(hmax) ? fmt::format("incline.thickness = {} (the paper's: 0.12, 0.24 or 0.36 m)", t)
                               : fmt::format("incline.thickness = {} (this claim's flow: {} m)", t, hmax);
     const double ratio = num(r.scene("scene", "size_ratio")), L = num(r.scene("incline", "length"));
@@ -123,7 +127,7 @@ std::string scene_mismatch(const RecordedRun& r, Kind k, double hmax = NAN) {
 bool another_paper_flow(const RecordedRun& r, Kind k, double hmax) {
   if (k != Kind::incline2d || std::isnan(hmax)) return false;
   const double t = num(r.scene("incline", "thickness"));
-  return !same(t, hmax) && std::any_of(kIncline2dHmax.begin(), kIncline2dHmax.end(), [t](double v) { return same(t, v); });
+  return !same(t, hmax) && is_paper_flow_thickness(t);
 }
 
 struct Candidate {
